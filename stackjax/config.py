@@ -1,0 +1,111 @@
+"""Frozen configuration dataclasses.
+
+Every config is immutable and hashable, so it can be closed over or passed as a
+static argument under `jax.jit`. Field docstrings become the `--help` text of the
+command-line tools (tyro reads them).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Literal
+
+Task = Literal["pick_and_place", "tower", "multi_tower", "pyramid"]
+Impl = Literal["jax", "warp"]
+
+TASKS: tuple[str, ...] = ("pick_and_place", "tower", "multi_tower", "pyramid")
+IMPLS: tuple[str, ...] = ("jax", "warp")
+MIN_BLOCKS, MAX_BLOCKS = 1, 9
+# Fewest blocks each task needs to be what its name says.
+TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
+
+
+def _in_range(name: str, value: int, low: int, high: int) -> None:
+    if not (isinstance(value, int) and low <= value <= high):
+        raise ValueError(f"{name} must be an integer in {low}..{high}; got {value!r}")
+
+
+def _positive(config, *names: str) -> None:
+    for name in names:
+        value = getattr(config, name)
+        if not value > 0:
+            raise ValueError(f"{name} must be positive; got {value!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class PhysicsConfig:
+    """The simulated scene: one control step is `substeps` physics steps of `timestep`."""
+
+    timestep: float = 0.005
+    """Physics timestep in seconds."""
+    substeps: int = 8
+    """Physics steps per control step (0.005 s x 8 = the original 0.04 s control period)."""
+    solver_iterations: int = 4
+    """Newton solver iterations per physics step."""
+    ls_iterations: int = 8
+    """Line-search iterations per solver iteration."""
+    block_mass: float = 0.2
+    """Mass of one cube in kg (the original's 2 kg needs a far stiffer grip; see README)."""
+    block_friction: float = 1.0
+    """Sliding friction of the cubes (pads: 1.0, torsional 0.05, rolling 0.01)."""
+    finger_kp: float = 300.0
+    """Position gain of each finger servo in N/m; closing squeezes a cube by up to 2.5 cm."""
+    gripper_kp: float = 3000.0
+    """Position gain of the Cartesian gripper servos in N/m."""
+
+    def __post_init__(self):
+        _positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations")
+        _positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp")
+
+    @property
+    def control_dt(self) -> float:
+        return self.timestep * self.substeps
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvConfig:
+    """The block-stacking task and the scene it runs in."""
+
+    task: Task = "tower"
+    """Goal distribution: pick_and_place, tower, multi_tower or pyramid."""
+    num_blocks: int = 2
+    """Cubes in the compiled scene (1-9); episodes use up to this many."""
+    max_blocks: int | None = None
+    """Block slots in the padded observation (None: num_blocks); lets one network and
+    one replay buffer serve every curriculum stage."""
+    min_active_blocks: int | None = None
+    """If set, each episode draws its number of active cubes uniformly from
+    [min_active_blocks, num_blocks] and parks the rest off the table (uniform curriculum)."""
+    impl: Impl = "jax"
+    """MJX implementation: jax (CPU and GPU) or warp (GPU, needs the mujoco-mjx[warp] extra)."""
+    physics: PhysicsConfig = PhysicsConfig()
+    """Physics parameters of the scene."""
+
+    def __post_init__(self):
+        if self.task not in TASKS:
+            raise ValueError(f"task must be one of {', '.join(TASKS)}; got {self.task!r}")
+        if self.impl not in IMPLS:
+            raise ValueError(f"impl must be one of {', '.join(IMPLS)}; got {self.impl!r}")
+        _in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
+        _in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
+        _in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
+        need = TASK_MIN_BLOCKS[self.task]
+        if self.fewest_active < need:
+            raise ValueError(
+                f"task {self.task} needs at least {need} blocks per episode; "
+                f"got {self.fewest_active} (allowed: {need}-{MAX_BLOCKS})"
+            )
+
+    @property
+    def padded_blocks(self) -> int:
+        """K, the static number of block slots in every observation."""
+        return self.num_blocks if self.max_blocks is None else self.max_blocks
+
+    @property
+    def fewest_active(self) -> int:
+        return self.num_blocks if self.min_active_blocks is None else self.min_active_blocks
+
+    @property
+    def max_episode_steps(self) -> int:
+        """50 control steps per block (SPEC section 1)."""
+        return 50 * self.num_blocks

@@ -1,0 +1,224 @@
+"""StackEnv: the pure-functional MJX block-stacking environment (Li et al., ICRA 2020,
+https://arxiv.org/abs/1912.11032; observations after OpenAI's Fetch tasks,
+https://arxiv.org/abs/1802.09464).
+
+MuJoCo Playground's shape: `reset(key) -> State` and `step(State, action) -> State`,
+both pure, so `jax.jit`, `jax.vmap` and `jax.lax.scan` compose over them. Episodes end
+by truncation only, after 50 steps per active block; `step` then resets the env in
+place and keeps the transition's last observation in `State.final_obs` for
+bootstrapping.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import sys
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+with contextlib.redirect_stdout(sys.stderr):  # MJX prints "Failed to import warp" on stdout
+    from mujoco import mjx
+
+from stackjax.config import EnvConfig
+from stackjax.env import goals as goal_lib
+from stackjax.env import scene
+from stackjax.env.reward import blocks_placed, compute_reward, is_success
+
+ROBOT_FEATURES = 10  # grip xyz, 2 finger positions, grip velocity x dt, 2 finger velocities x dt
+BLOCK_FEATURES = 15  # xyz, xyz - grip, euler xyz, (velocity - grip velocity) x dt, angular velocity x dt
+GOAL_FEATURES = 3
+ACTION_SIZE = 4  # dx, dy, dz of the gripper target (x 0.05 m), finger opening
+ACTION_SCALE = 0.05
+
+
+@struct.dataclass
+class Observation:
+    """The entity-structured observation, padded to K block slots."""
+
+    robot: jax.Array  # [..., 10]
+    blocks: jax.Array  # [..., K, 15], zero in inactive slots
+    goal: jax.Array  # [..., K, 3] desired goal, zero in inactive slots
+    mask: jax.Array  # [..., K] bool, True for active blocks
+
+    @property
+    def gripper_pos(self) -> jax.Array:  # [..., 3]
+        return self.robot[..., :3]
+
+    @property
+    def block_pos(self) -> jax.Array:  # [..., K, 3], the achieved goal
+        return self.blocks[..., :3]
+
+
+@struct.dataclass
+class State:
+    """One environment's state. `obs` is what the agent acts on next (after an
+    auto-reset: the new episode's first observation); `final_obs`, `reward`,
+    `success` and `truncated` describe the transition that `step` just made."""
+
+    data: mjx.Data
+    obs: Observation
+    final_obs: Observation
+    reward: jax.Array  # [] float32, compute_reward(final_obs)
+    success: jax.Array  # [] bool, every active block placed in final_obs
+    truncated: jax.Array  # [] bool, the transition ended its episode
+    step_count: jax.Array  # [] int32, steps taken in the current episode
+    key: jax.Array  # typed PRNG key for goals and resets
+
+
+class StackEnv:
+    """N cubes, a Fetch-style two-finger gripper and a goal per cube.
+
+    The compiled physics holds `config.num_blocks` cubes; observations have
+    `config.padded_blocks` slots. Inactive cubes rest far off the table, masked.
+    """
+
+    def __init__(self, config: EnvConfig):
+        self.config = config
+        self.num_blocks = config.num_blocks
+        self.num_slots = config.padded_blocks
+        self.mj_model = scene.build_mj_model(config.num_blocks, config.physics)
+        self.mjx_model = mjx.put_model(self.mj_model, impl=config.impl)
+        self._data_template = mjx.make_data(self.mj_model, impl=config.impl)
+        self._ctrl_low = jnp.asarray(self.mj_model.actuator_ctrlrange[:, 0], jnp.float32)
+        self._ctrl_high = jnp.asarray(self.mj_model.actuator_ctrlrange[:, 1], jnp.float32)
+        self._parked = jnp.asarray(scene.parked_positions(config.num_blocks))  # [N, 3]
+
+    @property
+    def dt(self) -> float:
+        return self.config.physics.control_dt
+
+    # -- episode start ---------------------------------------------------------------
+
+    def reset(self, key: jax.Array) -> State:
+        """A new episode: goals from the task's distribution, cubes on the table."""
+        key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
+        num_active = self._sample_num_active(key_count)
+        n, k = self.num_blocks, self.num_slots
+        goal = goal_lib.sample_goals(self.config.task, key_goal, num_active, n)  # [N, 3]
+        start = goal_lib.sample_block_positions(key_blocks, self.config.task, goal, num_active, n)
+        active = jnp.arange(n) < num_active
+        block_pos = jnp.where(active[:, None], start, self._parked)  # [N, 3]
+        gripper = jnp.asarray(scene.GRIPPER_START, jnp.float32)
+        fingers = jnp.full(2, scene.FINGER_OPEN)
+        quat = jnp.broadcast_to(jnp.array([1.0, 0.0, 0.0, 0.0]), (n, 4))
+        qpos = jnp.concatenate([gripper, fingers, jnp.concatenate([block_pos, quat], 1).ravel()])
+        data = self._data_template.replace(
+            qpos=qpos,
+            qvel=jnp.zeros_like(self._data_template.qvel),
+            ctrl=jnp.concatenate([gripper, fingers]),
+        )
+        padded_goal = jnp.zeros((k, 3)).at[:n].set(jnp.where(active[:, None], goal, 0.0))
+        mask = jnp.arange(k) < num_active
+        obs = self._observe(data, padded_goal, mask)
+        return State(
+            data=data,
+            obs=obs,
+            final_obs=obs,
+            reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
+            success=is_success(obs.block_pos, obs.goal, obs.mask),
+            truncated=jnp.array(False),
+            step_count=jnp.array(0, jnp.int32),
+            key=key,
+        )
+
+    def _sample_num_active(self, key):
+        low, high = self.config.fewest_active, self.num_blocks
+        if low == high:
+            return jnp.array(high, jnp.int32)
+        return jax.random.randint(key, (), low, high + 1, jnp.int32)
+
+    # -- one control step ------------------------------------------------------------
+
+    def step(self, state: State, action: jax.Array) -> State:
+        """Apply `action` [4] in [-1, 1] for one control period, then auto-reset if the
+        episode's time is up."""
+        data = state.data.replace(ctrl=self.apply_action(state.data.ctrl, action))
+        data = jax.lax.fori_loop(0, self.config.physics.substeps, lambda _, d: mjx.step(self.mjx_model, d), data)
+        obs = self._observe(data, state.obs.goal, state.obs.mask)
+        step_count = state.step_count + 1
+        truncated = step_count >= 50 * jnp.sum(state.obs.mask)
+        key, key_reset = jax.random.split(state.key)
+        fresh = self.reset(key_reset)
+        keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(truncated, a, b), new, old)
+        return State(
+            data=keep(fresh.data, data),
+            obs=keep(fresh.obs, obs),
+            final_obs=obs,
+            reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
+            success=is_success(obs.block_pos, obs.goal, obs.mask),
+            truncated=truncated,
+            step_count=jnp.where(truncated, 0, step_count),
+            key=key,
+        )
+
+    def apply_action(self, ctrl: jax.Array, action: jax.Array) -> jax.Array:
+        """New servo targets [5]: the gripper target moves by 0.05 m x action[:3] within
+        the workspace; action[3] in [-1, 1] sets both fingers from closed to open."""
+        action = jnp.clip(action, -1.0, 1.0)
+        target = ctrl[:3] + ACTION_SCALE * action[:3]
+        fingers = jnp.full(2, 0.5 * scene.FINGER_OPEN * (action[3] + 1.0))
+        return jnp.clip(jnp.concatenate([target, fingers]), self._ctrl_low, self._ctrl_high)
+
+    # -- observation ---------------------------------------------------------------
+
+    def _observe(self, data, goal, mask) -> Observation:
+        """Features from qpos / qvel only (no internal MJX arrays), so every MJX
+        implementation gives the same observation."""
+        n, k, dt = self.num_blocks, self.num_slots, self.dt
+        qpos, qvel = data.qpos, data.qvel
+        grip_pos, grip_vel = qpos[:3], qvel[:3]
+        robot = jnp.concatenate([grip_pos, qpos[3:5], grip_vel * dt, qvel[3:5] * dt])
+        block_q = qpos[scene.ROBOT_QPOS :].reshape(n, scene.BLOCK_QPOS)
+        block_v = qvel[scene.ROBOT_QPOS :].reshape(n, scene.BLOCK_QVEL)
+        pos, quat = block_q[:, :3], block_q[:, 3:]
+        ang_vel_world = jax.vmap(_rotate)(quat, block_v[:, 3:])  # free joint: local frame
+        blocks = jnp.concatenate(
+            [
+                pos,
+                pos - grip_pos,
+                jax.vmap(quat_to_euler)(quat),
+                (block_v[:, :3] - grip_vel) * dt,
+                ang_vel_world * dt,
+            ],
+            axis=1,
+        )  # [N, 15]
+        blocks = jnp.zeros((k, BLOCK_FEATURES)).at[:n].set(blocks)
+        blocks = jnp.where(mask[:, None], blocks, 0.0)
+        return Observation(robot=robot, blocks=blocks, goal=goal, mask=mask)
+
+
+def count_placed(obs: Observation) -> jax.Array:
+    """Active blocks within DELTA of their goals [...]."""
+    return jnp.sum(blocks_placed(obs.block_pos, obs.goal, obs.mask), axis=-1)
+
+
+def to_gymnasium_dict(obs: Observation) -> dict[str, jax.Array]:
+    """The Gymnasium-Robotics view of the original env: flat `observation`
+    [10 + 15 K], `achieved_goal` [3 K + 3] (blocks, then the gripper) and
+    `desired_goal` [3 K + 3] (goals, then zeros in the gripper's place)."""
+    batch = obs.robot.shape[:-1]
+    flat = lambda x: x.reshape(*batch, -1)
+    return {
+        "observation": jnp.concatenate([obs.robot, flat(obs.blocks)], axis=-1),
+        "achieved_goal": jnp.concatenate([flat(obs.block_pos), obs.gripper_pos], axis=-1),
+        "desired_goal": jnp.concatenate([flat(obs.goal), jnp.zeros_like(obs.gripper_pos)], axis=-1),
+    }
+
+
+def quat_to_euler(quat: jax.Array) -> jax.Array:
+    """Unit quaternion (w, x, y, z) to Euler angles (roll, pitch, yaw) [3]: extrinsic
+    x-y-z, the convention of gym's `rotations.mat2euler`."""
+    w, x, y, z = quat
+    roll = jnp.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = jnp.arcsin(jnp.clip(2 * (w * y - z * x), -1.0, 1.0))
+    yaw = jnp.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return jnp.stack([roll, pitch, yaw])
+
+
+def _rotate(quat: jax.Array, vec: jax.Array) -> jax.Array:
+    """Rotate `vec` [3] from the body frame to the world by unit quaternion `quat`."""
+    w, xyz = quat[0], quat[1:]
+    t = 2 * jnp.cross(xyz, vec)
+    return vec + w * t + jnp.cross(xyz, t)

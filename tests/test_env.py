@@ -1,0 +1,126 @@
+import chex
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from stackjax.config import EnvConfig
+from stackjax.env import scene
+from stackjax.env.reward import compute_reward
+from stackjax.env.stack import (
+    ACTION_SIZE,
+    BLOCK_FEATURES,
+    ROBOT_FEATURES,
+    StackEnv,
+    quat_to_euler,
+    to_gymnasium_dict,
+)
+
+B = 4
+
+
+def test_reset_shapes_padding_and_mask(env2_steps):
+    reset, _ = env2_steps
+    state = reset(jax.random.split(jax.random.key(0), B))
+    obs = state.obs
+    assert obs.robot.shape == (B, ROBOT_FEATURES)
+    assert obs.blocks.shape == (B, 4, BLOCK_FEATURES)
+    assert obs.goal.shape == (B, 4, 3)
+    np.testing.assert_array_equal(obs.mask, np.array([[True, True, False, False]] * B))
+    np.testing.assert_array_equal(obs.blocks[:, 2:], 0.0)  # padded slots are zeros
+    np.testing.assert_array_equal(obs.goal[:, 2:], 0.0)
+    np.testing.assert_allclose(obs.gripper_pos, np.broadcast_to(scene.GRIPPER_START, (B, 3)))
+    np.testing.assert_allclose(obs.block_pos[:, :2, 2], scene.BLOCK_HALF)
+    # Relative position feature = block - gripper.
+    np.testing.assert_allclose(obs.blocks[:, :2, 3:6], obs.block_pos[:, :2] - obs.gripper_pos[:, None], atol=1e-6)
+    assert not state.truncated.any() and (state.step_count == 0).all()
+    assert (state.reward == -2).all()
+
+
+def test_step_moves_gripper_by_action_and_auto_resets(env2, env2_steps):
+    reset, step = env2_steps
+    state = reset(jax.random.split(jax.random.key(1), B))
+    up = jnp.tile(jnp.array([0.0, 0.0, 1.0, 1.0]), (B, 1))
+    state = step(state, up)
+    np.testing.assert_allclose(state.data.ctrl[:, 2], scene.GRIPPER_START[2] + 0.05, atol=1e-6)
+    # The servo follows its target within one 0.04 s control step, to a few mm.
+    assert np.all(np.abs(state.obs.gripper_pos[:, 2] - (scene.GRIPPER_START[2] + 0.05)) < 0.01)
+    first_goal = state.obs.goal
+    horizon = env2.config.max_episode_steps
+    for t in range(2, horizon + 1):
+        state = step(state, jnp.zeros((B, ACTION_SIZE)))
+        assert bool(state.truncated.all()) == (t == horizon)
+    # At the end of the episode obs is the new episode's first; final_obs the old last.
+    assert (state.step_count == 0).all()
+    assert not np.allclose(state.obs.goal, first_goal)
+    np.testing.assert_allclose(state.final_obs.goal, first_goal)
+    np.testing.assert_allclose(state.obs.gripper_pos, np.broadcast_to(scene.GRIPPER_START, (B, 3)))
+    expected = compute_reward(
+        state.final_obs.block_pos, state.final_obs.gripper_pos, state.final_obs.goal, state.final_obs.mask
+    )
+    np.testing.assert_array_equal(state.reward, expected)
+
+
+def test_step_composes_with_scan_without_retracing(env2):
+    traces = []
+
+    @jax.jit
+    def run(state, actions):
+        traces.append(1)
+        return jax.lax.scan(lambda s, a: (jax.vmap(env2.step)(s, a), s.reward), state, actions)
+
+    state = jax.jit(jax.vmap(env2.reset))(jax.random.split(jax.random.key(2), B))
+    actions = jax.random.uniform(jax.random.key(3), (5, B, ACTION_SIZE), minval=-1, maxval=1)
+    state, _ = run(state, actions)
+    state, rewards = run(state, -actions)
+    assert len(traces) == 1
+    assert rewards.shape == (5, B)
+    # No host callbacks in the compiled program.
+    hlo = run.lower(state, actions).as_text()
+    assert "callback" not in hlo.lower()
+
+
+def test_step_is_pure(env2_steps):
+    reset, step = env2_steps
+    state = reset(jax.random.split(jax.random.key(4), B))
+    action = jax.random.uniform(jax.random.key(5), (B, ACTION_SIZE), minval=-1, maxval=1)
+    chex.assert_trees_all_equal(step(state, action), step(state, action))
+
+
+def test_uniform_curriculum_parks_inactive_cubes():
+    env = StackEnv(EnvConfig(task="tower", num_blocks=3, max_blocks=4, min_active_blocks=1))
+    reset = jax.jit(jax.vmap(env.reset))
+    state = reset(jax.random.split(jax.random.key(6), 64))
+    active = np.asarray(state.obs.mask.sum(axis=1))
+    assert set(active) == {1, 2, 3}
+    qpos = np.asarray(state.data.qpos)[:, scene.ROBOT_QPOS :].reshape(64, 3, 7)
+    for e in range(64):
+        for i in range(3):
+            if i >= active[e]:
+                np.testing.assert_allclose(qpos[e, i, :3], scene.parked_position(i), atol=1e-6)
+                np.testing.assert_array_equal(state.obs.blocks[e, i], 0.0)
+            else:
+                assert abs(qpos[e, i, 0]) < 0.3
+    # Episode length follows the active count: 50 steps per active block.
+    assert env.config.max_episode_steps == 150
+
+
+def test_gymnasium_dict_view(env2_steps):
+    reset, _ = env2_steps
+    obs = reset(jax.random.split(jax.random.key(7), B)).obs
+    view = to_gymnasium_dict(obs)
+    assert view["observation"].shape == (B, ROBOT_FEATURES + 4 * BLOCK_FEATURES)
+    assert view["achieved_goal"].shape == (B, 4 * 3 + 3)
+    assert view["desired_goal"].shape == (B, 4 * 3 + 3)
+    np.testing.assert_allclose(view["achieved_goal"][:, -3:], obs.gripper_pos)
+    np.testing.assert_array_equal(view["desired_goal"][:, -3:], 0.0)
+    np.testing.assert_allclose(view["desired_goal"][:, :3], obs.goal[:, 0])
+
+
+@pytest.mark.parametrize("euler", [(0.3, -0.2, 1.0), (0.0, 0.0, 0.0), (-1.2, 0.4, -2.5)])
+def test_quat_to_euler_matches_mujoco(euler):
+    import mujoco
+
+    quat = np.zeros(4)
+    mujoco.mju_euler2Quat(quat, np.array(euler), "XYZ")  # extrinsic x, y, z
+    np.testing.assert_allclose(quat_to_euler(jnp.asarray(quat)), euler, atol=1e-5)

@@ -1,0 +1,108 @@
+"""Physics fidelity of the scene under MJX (SPEC section 8 and the foundation issue)."""
+
+import jax
+import jax.numpy as jnp
+import mujoco
+import numpy as np
+
+from stackjax.env import scene
+from stackjax.env.stack import ACTION_SIZE
+from stackjax.scripted import expert_step, init_expert
+
+TOWER_XY = (0.08, -0.08)
+
+
+def tower_state(env, state):
+    """`state` [B] with the six cubes stacked into a tower at TOWER_XY, at rest."""
+    n = env.num_blocks
+    qpos = np.asarray(state.data.qpos).copy()
+    for i in range(n):
+        start = scene.ROBOT_QPOS + scene.BLOCK_QPOS * i
+        qpos[:, start : start + 7] = [*TOWER_XY, scene.BLOCK_HALF * (2 * i + 1), 1, 0, 0, 0]
+    return state.replace(data=state.data.replace(qpos=jnp.asarray(qpos)))
+
+
+def hold_actions(steps, batch):
+    """Zero motion, fingers open: the gripper stays where it is."""
+    return jnp.tile(jnp.array([0.0, 0.0, 0.0, 1.0]), (steps, batch, 1))
+
+
+def test_resting_six_tower_drifts_under_5mm_in_10s(env6, env6_rollout):
+    state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(0), 2))
+    state = tower_state(env6, state)
+    start = np.asarray(state.obs.block_pos)  # observation from the reset, before stacking
+    steps = int(round(10.0 / env6.dt))  # 250 control steps = 10 s
+    _, (block_pos, _, finite) = env6_rollout(state, hold_actions(steps, 2))
+    assert bool(finite.all())
+    expected = np.array([[*TOWER_XY, scene.BLOCK_HALF * (2 * i + 1)] for i in range(6)])
+    drift = np.linalg.norm(np.asarray(block_pos[-1]) - expected, axis=-1)  # [B, 6]
+    assert drift.max() < 0.005, f"tower drifted {drift.max() * 1000:.2f} mm"
+    # No cube sinks into the table or into the cube below it (2 mm at most).
+    z = np.asarray(block_pos[..., 2])
+    assert (z - expected[:, 2] > -0.002).all()
+    del start
+
+
+def test_random_actions_at_six_blocks_stay_finite_for_1000_steps(env6, env6_rollout):
+    batch, steps = 4, 1000
+    state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(1), batch))
+    actions = jax.random.uniform(jax.random.key(2), (steps, batch, ACTION_SIZE), minval=-1, maxval=1)
+    _, (block_pos, gripper_pos, finite) = env6_rollout(state, actions)
+    assert bool(finite.all())
+    assert np.isfinite(np.asarray(block_pos)).all()
+    # Cubes never sink through the table (the gripper can push them, not bury them).
+    assert float(block_pos[..., 2].min()) > scene.BLOCK_HALF - 0.003
+    assert float(gripper_pos[..., 2].min()) > 0.0
+
+
+def test_grasped_cube_is_lifted_and_held_for_2s(env2, env2_steps):
+    """The expert grasps and lifts; then the hand holds still, closed, for 2 s."""
+    reset, step = env2_steps
+    state = reset(jax.random.split(jax.random.key(3), 8))
+    expert = jax.vmap(lambda _: init_expert())(jnp.arange(8))
+    expert_fn = jax.jit(jax.vmap(expert_step))
+    for _ in range(60):  # up to LIFT's end: phase CARRY (5) or later
+        expert, action = expert_fn(expert, state.obs)
+        state = step(state, action)
+        if bool((expert.phase >= 5).all()):
+            break
+    assert bool((expert.phase >= 5).all())
+    lifted = np.asarray(state.obs.block_pos)
+    held_block = np.asarray(expert.block)
+    hold = jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (8, 1))
+    for _ in range(int(round(2.0 / env2.dt))):
+        state = step(state, hold)
+    rows = np.arange(8)
+    z_before = lifted[rows, held_block, 2]
+    z_after = np.asarray(state.obs.block_pos)[rows, held_block, 2]
+    assert (z_before > 0.1).all(), "cube was lifted at least 7.5 cm"
+    np.testing.assert_allclose(z_after, z_before, atol=0.005)  # no slip over 2 s
+    gap = np.linalg.norm(np.asarray(state.obs.block_pos)[rows, held_block] - np.asarray(state.obs.gripper_pos), axis=-1)
+    assert (gap < 0.02).all()
+
+
+def test_mjx_agrees_with_c_mujoco_on_the_same_actions(env2, env2_steps):
+    """Replay an expert pick-and-place in C MuJoCo (mj_step) and compare trajectories."""
+    reset, step = env2_steps
+    state = reset(jax.random.split(jax.random.key(4), 1))
+    expert = jax.vmap(lambda _: init_expert())(jnp.arange(1))
+    expert_fn = jax.jit(jax.vmap(expert_step))
+    model = env2.mj_model
+    data = mujoco.MjData(model)
+    data.qpos[:] = np.asarray(state.data.qpos[0])
+    data.ctrl[:] = np.asarray(state.data.ctrl[0])
+    mujoco.mj_forward(model, data)
+    steps, gripper_err, block_err = 200, [], []
+    for _ in range(steps):
+        expert, action = expert_fn(expert, state.obs)
+        state = step(state, action)
+        data.ctrl[:] = np.asarray(state.data.ctrl[0])
+        mujoco.mj_step(model, data, nstep=env2.config.physics.substeps)
+        qpos = np.asarray(state.data.qpos[0])
+        gripper_err.append(np.abs(data.qpos[:3] - qpos[:3]).max())
+        blocks = slice(scene.ROBOT_QPOS, None)
+        block_err.append(np.abs((data.qpos[blocks] - qpos[blocks]).reshape(2, 7)[:, :3]).max())
+    assert int(expert.phase[0]) >= 7, "the expert placed its first block within 200 steps"
+    # Tolerances: 2 mm for the gripper, 5 mm for the cubes over the whole 8 s.
+    assert max(gripper_err) < 0.002, max(gripper_err)
+    assert max(block_err) < 0.005, max(block_err)

@@ -1,0 +1,83 @@
+"""The scripted expert on the CPU at small episode counts (the GPU figures at 100+
+episodes are in benchmarks/results/scripted_*.json)."""
+
+import json
+import subprocess
+import sys
+
+import jax
+import pytest
+
+from stackjax.config import EnvConfig
+from stackjax.env.stack import StackEnv
+from stackjax.scripted import ScriptedArgs, make_rollout, run
+
+
+@pytest.mark.parametrize(
+    ("task", "blocks", "episodes", "threshold"),
+    [("pick_and_place", 1, 20, 0.95), ("tower", 2, 20, 0.9), ("pyramid", 3, 8, 0.75)],
+)
+def test_expert_success_on_cpu(task, blocks, episodes, threshold):
+    result = run(ScriptedArgs(task=task, blocks=blocks, episodes=episodes, num_envs=episodes, seed=1))
+    assert result["episodes"] == episodes
+    assert result["success_rate"] >= threshold, result
+    assert result["mean_blocks_placed"] >= threshold * blocks
+
+
+def test_random_policy_does_not_succeed_where_the_expert_does():
+    """The success measure is not trivially satisfied: a random policy fails tower 2."""
+    env = StackEnv(EnvConfig(task="tower", num_blocks=2))
+    num_envs = 16
+    reset = jax.vmap(env.reset)
+
+    @jax.jit
+    def random_rollout(key):
+        state = reset(jax.random.split(key, num_envs))
+        keys = jax.random.split(key, env.config.max_episode_steps)
+
+        def body(state, k):
+            action = jax.random.uniform(k, (num_envs, 4), minval=-1, maxval=1)
+            state = jax.vmap(env.step)(state, action)
+            return state, state.success & state.truncated
+
+        _, success = jax.lax.scan(body, state, keys)
+        return success[-1]
+
+    assert float(random_rollout(jax.random.key(0)).mean()) <= 0.1
+    expert_success, _ = make_rollout(env, num_envs)(jax.random.key(0))
+    assert float(expert_success.mean()) >= 0.9
+
+
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "stackjax.scripted", *args], capture_output=True, text=True)
+
+
+def test_cli_prints_one_json_object():
+    done = cli(
+        "--task", "pick_and_place", "--blocks", "1", "--episodes", "4", "--num-envs", "4", "--seed", "2", "--json"
+    )
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    for key in ("task", "blocks", "episodes", "success_rate", "mean_blocks_placed"):
+        assert key in result
+    assert result["task"] == "pick_and_place" and result["blocks"] == 1 and result["episodes"] == 4
+    assert 0.0 <= result["success_rate"] <= 1.0
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--blocks", "0"], "--blocks"),
+        (["--blocks", "10"], "--blocks"),
+        (["--episodes", "0"], "--episodes"),
+        (["--num-envs", "-3"], "--num-envs"),
+        (["--task", "pyramid", "--blocks", "2"], "pyramid"),
+        (["--task", "castle"], "--task"),
+        (["--blocks", "two"], "--blocks"),
+    ],
+)
+def test_cli_refuses_bad_input_with_exit_code_2(args, needle):
+    done = cli(*args)
+    assert done.returncode == 2
+    assert needle in done.stderr
+    assert "Traceback" not in done.stderr
