@@ -25,8 +25,8 @@ import numpy as np
 from mujoco import rollout
 
 from stackjax.cli import parse_or_exit
-from stackjax.config import MAX_BLOCKS, EnvConfig
-from stackjax.env.stack import ACTION_SIZE, StackEnv
+from stackjax.config import IMPLS, MAX_BLOCKS, EnvConfig
+from stackjax.env.stack import ACTION_SIZE, StackEnv, require_impl
 from stackjax.provenance import device_name, utc_now, versions
 
 
@@ -172,8 +172,9 @@ def check(args: Args) -> None:
         if any(v < 1 for v in np.atleast_1d(values)):
             raise ValueError(f"--{name.replace('_', '-')} must be positive; got {values}")
     for impl in args.impls:
-        if impl not in ("jax", "warp"):
-            raise ValueError(f"--impls must be jax or warp; got {impl!r}")
+        if impl not in IMPLS:
+            raise ValueError(f"--impls must be among {', '.join(IMPLS)}; got {impl!r}")
+        require_impl(impl)
     if args.out is not None and args.out.is_dir():
         raise ValueError(f"--out is a directory: {args.out}")
 

@@ -44,6 +44,10 @@ class PhysicsConfig:
     """Newton solver iterations per physics step."""
     ls_iterations: int = 8
     """Line-search iterations per solver iteration."""
+    impratio: float = 1.0
+    """Friction-to-normal impedance ratio. Higher values hold a grasped cube tighter in
+    C MuJoCo (creep 4.8 mm/s at 1, 0.65 at 10), but MJX's jax implementation blows up a
+    resting tower at 10; see README."""
     block_mass: float = 0.2
     """Mass of one cube in kg (the original's 2 kg needs a far stiffer grip; see README)."""
     block_friction: float = 1.0
@@ -54,7 +58,7 @@ class PhysicsConfig:
     """Position gain of the Cartesian gripper servos in N/m."""
 
     def __post_init__(self):
-        _positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations")
+        _positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
         _positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp")
 
     @property

@@ -19,10 +19,10 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from stackjax.config import EnvConfig, Task
+from stackjax.config import EnvConfig, Impl, Task
 from stackjax.env.reward import DELTA
 from stackjax.env.scene import BLOCK_HALF
-from stackjax.env.stack import ACTION_SCALE, Observation, StackEnv, count_placed
+from stackjax.env.stack import ACTION_SCALE, Observation, StackEnv, count_placed, require_impl
 from stackjax.provenance import device_name, versions
 
 # Phases of the state machine, in the order one block goes through them.
@@ -83,7 +83,12 @@ def expert_step(state: ExpertState, obs: Observation) -> tuple[ExpertState, jax.
     block, goal = obs.block_pos[i], obs.goal[i]
     others = obs.mask & (jnp.arange(obs.mask.shape[0]) != i)
     top = jnp.max(jnp.where(others, obs.block_pos[:, 2], 0.0))
-    travel_z = jnp.minimum(jnp.maximum(top, goal[2]) + CLEARANCE, MAX_TRAVEL_Z)
+    supported = _supported(obs, i)
+    # Empty-handed, clear the other blocks; carrying, also clear the goal's support
+    # (or reach a goal in the air, where the block is held rather than set down).
+    travel_z = jnp.minimum(top + CLEARANCE, MAX_TRAVEL_Z)
+    carry_z = jnp.where(supported, goal[2] + CLEARANCE, goal[2])
+    carry_z = jnp.minimum(jnp.maximum(travel_z, carry_z), MAX_TRAVEL_Z)
     held = jnp.linalg.norm(block - grip) < HELD_TOL
     offset = grip - block  # keep the grasp offset when aiming the block at its goal
     place_target = goal + offset
@@ -91,12 +96,13 @@ def expert_step(state: ExpertState, obs: Observation) -> tuple[ExpertState, jax.
     phase, timer = state.phase, state.timer
     reached = lambda target, tol=REACH_TOL: jnp.linalg.norm(grip - target) < tol
     above_block = jnp.array([block[0], block[1], travel_z])
-    above_goal = jnp.array([place_target[0], place_target[1], travel_z])
+    above_goal = jnp.array([place_target[0], place_target[1], carry_z])
     up_here = jnp.array([grip[0], grip[1], travel_z])
+    lifted = jnp.array([grip[0], grip[1], carry_z])
     away = jnp.array([grip[0], grip[1], MAX_TRAVEL_Z])
 
     # (target position, finger command, condition to advance, next phase) per phase.
-    targets = jnp.stack([up_here, above_block, block, block, up_here, above_goal, place_target, grip, up_here, away])
+    targets = jnp.stack([up_here, above_block, block, block, lifted, above_goal, place_target, grip, up_here, away])
     fingers = jnp.array([OPEN, OPEN, OPEN, CLOSE, CLOSE, CLOSE, CLOSE, OPEN, OPEN, OPEN])
     block_on_goal = jnp.linalg.norm(block - goal) < REACH_TOL
     advance = jnp.array(
@@ -105,9 +111,9 @@ def expert_step(state: ExpertState, obs: Observation) -> tuple[ExpertState, jax.
             jnp.linalg.norm((grip - above_block)[:2]) < XY_TOL,
             reached(block),
             timer >= GRASP_STEPS,
-            reached(up_here, 0.01),
+            reached(lifted, 0.01),
             jnp.linalg.norm((block - goal)[:2]) < XY_TOL,
-            (block_on_goal | (timer >= LOWER_STEPS)) & _supported(obs, i),
+            (block_on_goal | (timer >= LOWER_STEPS)) & supported,
             timer >= RELEASE_STEPS,
             reached(up_here, 0.01),
             False,
@@ -169,8 +175,8 @@ class ScriptedArgs:
     """Episodes run in parallel."""
     seed: int = 0
     """Random seed for goals and initial cubes."""
-    impl: str = "jax"
-    """MJX implementation: jax or warp."""
+    impl: Impl = "jax"
+    """MJX implementation: jax or warp (GPU, needs the warp extra)."""
     json: bool = False
     """Print one JSON object instead of a sentence."""
 
@@ -230,7 +236,8 @@ def _check(args: ScriptedArgs) -> None:
     try:
         EnvConfig(task=args.task, num_blocks=args.blocks, impl=args.impl)
     except ValueError as error:
-        raise ValueError(str(error).replace("num_blocks", "--blocks").replace("impl", "--impl")) from None
+        raise ValueError(str(error).replace("num_blocks", "--blocks")) from None
+    require_impl(args.impl)
 
 
 if __name__ == "__main__":

@@ -43,11 +43,15 @@ def test_step_moves_gripper_by_action_and_auto_resets(env2, env2_steps):
     up = jnp.tile(jnp.array([0.0, 0.0, 1.0, 1.0]), (B, 1))
     state = step(state, up)
     np.testing.assert_allclose(state.data.ctrl[:, 2], scene.GRIPPER_START[2] + 0.05, atol=1e-6)
-    # The servo follows its target within one 0.04 s control step, to a few mm.
-    assert np.all(np.abs(state.obs.gripper_pos[:, 2] - (scene.GRIPPER_START[2] + 0.05)) < 0.01)
+    target = scene.GRIPPER_START[2] + 0.05
+    # The servo covers most of a full 5 cm step within one 0.04 s control period ...
+    assert np.all(state.obs.gripper_pos[:, 2] - scene.GRIPPER_START[2] > 0.03)
+    # ... and settles on the target, to 5 mm, one period later.
+    state = step(state, jnp.zeros((B, ACTION_SIZE)))
+    assert np.all(np.abs(state.obs.gripper_pos[:, 2] - target) < 0.005)
     first_goal = state.obs.goal
     horizon = env2.config.max_episode_steps
-    for t in range(2, horizon + 1):
+    for t in range(3, horizon + 1):
         state = step(state, jnp.zeros((B, ACTION_SIZE)))
         assert bool(state.truncated.all()) == (t == horizon)
     # At the end of the episode obs is the new episode's first; final_obs the old last.

@@ -6,8 +6,9 @@ import mujoco
 import numpy as np
 
 from stackjax.env import scene
+from stackjax.env.reward import DELTA
 from stackjax.env.stack import ACTION_SIZE
-from stackjax.scripted import expert_step, init_expert
+from stackjax.scripted import DONE, expert_step, init_expert
 
 TOWER_XY = (0.08, -0.08)
 
@@ -30,17 +31,16 @@ def hold_actions(steps, batch):
 def test_resting_six_tower_drifts_under_5mm_in_10s(env6, env6_rollout):
     state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(0), 2))
     state = tower_state(env6, state)
-    start = np.asarray(state.obs.block_pos)  # observation from the reset, before stacking
     steps = int(round(10.0 / env6.dt))  # 250 control steps = 10 s
     _, (block_pos, _, finite) = env6_rollout(state, hold_actions(steps, 2))
     assert bool(finite.all())
     expected = np.array([[*TOWER_XY, scene.BLOCK_HALF * (2 * i + 1)] for i in range(6)])
     drift = np.linalg.norm(np.asarray(block_pos[-1]) - expected, axis=-1)  # [B, 6]
     assert drift.max() < 0.005, f"tower drifted {drift.max() * 1000:.2f} mm"
-    # No cube sinks into the table or into the cube below it (2 mm at most).
-    z = np.asarray(block_pos[..., 2])
-    assert (z - expected[:, 2] > -0.002).all()
-    del start
+    # No cube sinks into the table, nor into the cube below it, by 2 mm at any time.
+    z = np.asarray(block_pos[..., 2])  # [T, B, 6]
+    assert (z[..., 0] > scene.BLOCK_HALF - 0.002).all()
+    assert (np.diff(z, axis=-1) > 2 * scene.BLOCK_HALF - 0.002).all()
 
 
 def test_random_actions_at_six_blocks_stay_finite_for_1000_steps(env6, env6_rollout):
@@ -67,18 +67,20 @@ def test_grasped_cube_is_lifted_and_held_for_2s(env2, env2_steps):
         if bool((expert.phase >= 5).all()):
             break
     assert bool((expert.phase >= 5).all())
-    lifted = np.asarray(state.obs.block_pos)
-    held_block = np.asarray(expert.block)
-    hold = jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (8, 1))
+    rows, held = np.arange(8), np.asarray(expert.block)
+    offset_before = np.asarray(state.obs.block_pos)[rows, held] - np.asarray(state.obs.gripper_pos)
+    hold = jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (8, 1))  # stay, fingers closed
     for _ in range(int(round(2.0 / env2.dt))):
         state = step(state, hold)
-    rows = np.arange(8)
-    z_before = lifted[rows, held_block, 2]
-    z_after = np.asarray(state.obs.block_pos)[rows, held_block, 2]
-    assert (z_before > 0.1).all(), "cube was lifted at least 7.5 cm"
-    np.testing.assert_allclose(z_after, z_before, atol=0.005)  # no slip over 2 s
-    gap = np.linalg.norm(np.asarray(state.obs.block_pos)[rows, held_block] - np.asarray(state.obs.gripper_pos), axis=-1)
-    assert (gap < 0.02).all()
+    block_z = np.asarray(state.obs.block_pos)[rows, held, 2]
+    offset_after = np.asarray(state.obs.block_pos)[rows, held] - np.asarray(state.obs.gripper_pos)
+    assert (block_z > 0.07).all(), "the cube is still up, 4.5 cm or more clear of the table"
+    # The cube has not slipped out: it is still between the pads (held within 1.5 cm of
+    # the grip site). Soft contacts let it creep down about 5 mm/s, as in C MuJoCo.
+    creep = offset_after - offset_before
+    assert (np.abs(creep[:, :2]) < 0.005).all()
+    assert (creep[:, 2] > -0.015).all() and (creep[:, 2] < 0.002).all()
+    assert (np.linalg.norm(offset_after, axis=-1) < 0.015).all()
 
 
 def test_mjx_agrees_with_c_mujoco_on_the_same_actions(env2, env2_steps):
@@ -92,7 +94,8 @@ def test_mjx_agrees_with_c_mujoco_on_the_same_actions(env2, env2_steps):
     data.qpos[:] = np.asarray(state.data.qpos[0])
     data.ctrl[:] = np.asarray(state.data.ctrl[0])
     mujoco.mj_forward(model, data)
-    steps, gripper_err, block_err = 200, [], []
+    steps = env2.config.max_episode_steps - 1  # the whole episode, short of the auto-reset
+    gripper_err, block_err = [], []
     for _ in range(steps):
         expert, action = expert_fn(expert, state.obs)
         state = step(state, action)
@@ -102,7 +105,11 @@ def test_mjx_agrees_with_c_mujoco_on_the_same_actions(env2, env2_steps):
         gripper_err.append(np.abs(data.qpos[:3] - qpos[:3]).max())
         blocks = slice(scene.ROBOT_QPOS, None)
         block_err.append(np.abs((data.qpos[blocks] - qpos[blocks]).reshape(2, 7)[:, :3]).max())
-    assert int(expert.phase[0]) >= 7, "the expert placed its first block within 200 steps"
-    # Tolerances: 2 mm for the gripper, 5 mm for the cubes over the whole 8 s.
-    assert max(gripper_err) < 0.002, max(gripper_err)
-    assert max(block_err) < 0.005, max(block_err)
+    assert int(expert.phase[0]) == DONE, "the expert built the 2-tower in MJX"
+    # Both simulators built it: every cube within DELTA of its goal in C MuJoCo too.
+    c_blocks = data.qpos[scene.ROBOT_QPOS :].reshape(2, 7)[:, :3]
+    assert np.all(np.linalg.norm(c_blocks - np.asarray(state.obs.goal[0, :2]), axis=-1) < DELTA)
+    # Over the whole 4 s episode of grasps and placements: 1 mm for the gripper, 2 mm
+    # for the cubes (seen: 0.3 mm).
+    assert max(gripper_err) < 0.001, max(gripper_err)
+    assert max(block_err) < 0.002, max(block_err)

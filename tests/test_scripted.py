@@ -74,6 +74,7 @@ def test_cli_prints_one_json_object():
         (["--task", "pyramid", "--blocks", "2"], "pyramid"),
         (["--task", "castle"], "--task"),
         (["--blocks", "two"], "--blocks"),
+        (["--impl", "cuda"], "--impl"),
     ],
 )
 def test_cli_refuses_bad_input_with_exit_code_2(args, needle):

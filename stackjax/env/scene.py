@@ -46,6 +46,7 @@ def build_mj_model(num_blocks: int, physics: PhysicsConfig) -> mujoco.MjModel:
     spec.option.timestep = physics.timestep
     spec.option.iterations = physics.solver_iterations
     spec.option.ls_iterations = physics.ls_iterations
+    spec.option.impratio = physics.impratio
     for i in range(num_blocks):
         body = spec.worldbody.add_body(name=f"block{i}", pos=parked_position(i))
         body.add_freejoint(name=f"block{i}")

@@ -75,6 +75,7 @@ class StackEnv:
     """
 
     def __init__(self, config: EnvConfig):
+        require_impl(config.impl)
         self.config = config
         self.num_blocks = config.num_blocks
         self.num_slots = config.padded_blocks
@@ -187,6 +188,15 @@ class StackEnv:
         blocks = jnp.zeros((k, BLOCK_FEATURES)).at[:n].set(blocks)
         blocks = jnp.where(mask[:, None], blocks, 0.0)
         return Observation(robot=robot, blocks=blocks, goal=goal, mask=mask)
+
+
+def require_impl(impl: str) -> None:
+    """Raise ValueError if MJX implementation `impl` cannot run here."""
+    if impl == "warp":
+        try:
+            import warp  # noqa: F401
+        except ImportError:
+            raise ValueError("impl 'warp' needs warp-lang: pip install 'stackjax[warp]'") from None
 
 
 def count_placed(obs: Observation) -> jax.Array:

@@ -1,0 +1,45 @@
+import json
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+KEYS = {"backend", "device", "threads", "blocks", "num_envs", "env_steps_per_s", "compile_s", "date", "versions"}
+
+
+def run_benchmark(*args):
+    script = ROOT / "benchmarks" / "env_throughput.py"
+    return subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
+
+
+def test_env_throughput_writes_mjx_and_c_mujoco_rows(tmp_path):
+    out = tmp_path / "rows.json"
+    done = run_benchmark(
+        "--blocks", "1", "--num-envs", "4", "--steps", "3", "--cpu-envs", "4", "--cpu-steps", "3", "--out", str(out)
+    )
+    assert done.returncode == 0, done.stderr
+    rows = json.loads(out.read_text())
+    assert [r["backend"] for r in rows] == ["mjx-jax", "mujoco-cpu"]
+    for row in rows:
+        assert KEYS <= set(row)
+        assert row["blocks"] == 1 and row["num_envs"] == 4 and row["env_steps_per_s"] > 0
+    assert rows[0]["threads"] is None and rows[1]["threads"] >= 1
+    assert "| mjx-jax |" in done.stdout  # the table
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [(["--blocks", "0"], "--blocks"), (["--num-envs", "0"], "--num-envs"), (["--impls", "cuda"], "--impls")],
+)
+def test_env_throughput_refuses_bad_input(args, needle):
+    done = run_benchmark(*args)
+    assert done.returncode == 2
+    assert needle in done.stderr and "Traceback" not in done.stderr
+
+
+def test_ci_runs_the_readme_test_command():
+    ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
+    assert ci in (ROOT / "README.md").read_text()
