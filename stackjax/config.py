@@ -16,6 +16,7 @@ Impl = Literal["jax", "warp"]
 TASKS: tuple[str, ...] = ("pick_and_place", "tower", "multi_tower", "pyramid")
 IMPLS: tuple[str, ...] = ("jax", "warp")
 MIN_BLOCKS, MAX_BLOCKS = 1, 9
+STEPS_PER_BLOCK = 50  # episode length per active block (SPEC section 1)
 # Fewest blocks each task needs to be what its name says.
 TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
 
@@ -111,5 +112,72 @@ class EnvConfig:
 
     @property
     def max_episode_steps(self) -> int:
-        """50 control steps per block (SPEC section 1)."""
-        return 50 * self.num_blocks
+        """Control steps of an episode with every cube active."""
+        return STEPS_PER_BLOCK * self.num_blocks
+
+
+Arch = Literal["renn", "mlp"]
+ARCHS: tuple[str, ...] = ("renn", "mlp")
+
+
+@dataclasses.dataclass(frozen=True)
+class AgentConfig:
+    """Goal-conditioned SAC with a ReNN (attention GNN) or MLP actor and twin critics."""
+
+    arch: Arch = "renn"
+    """Network architecture: renn (attention graph network) or mlp (the paper's baseline)."""
+    mp_rounds: int = 3
+    """ReNN message-passing rounds, each with its own weights (the paper's ablation: 1)."""
+    embed_size: int = 64
+    """ReNN node embedding width."""
+    head_size: int = 64
+    """Width of the 3 hidden layers of the ReNN readout head."""
+    mlp_size: int = 256
+    """Width of the 4 hidden layers of the MLP baseline."""
+    learning_rate: float = 3e-4
+    """Adam learning rate of actor and critics."""
+    alpha_learning_rate: float = 1e-3
+    """Adam learning rate of the entropy temperature."""
+    init_alpha: float = 1.0
+    """Initial entropy temperature."""
+    target_entropy: float = -4.0
+    """Target policy entropy of the automatic temperature tuning (-|A| = -4)."""
+    discount: float = 0.98
+    """Discount factor."""
+    tau: float = 0.001
+    """Polyak averaging rate of the target critics (the authors' code: 0.001)."""
+    random_action_prob: float = 0.1
+    """Probability of a uniform random action while collecting (epsilon exploration)."""
+    log_std_min: float = -20.0
+    """Lower clamp of the policy's log standard deviation."""
+    log_std_max: float = 2.0
+    """Upper clamp of the policy's log standard deviation."""
+    obs_clip: float = 5.0
+    """Normalised inputs are clipped to +-obs_clip."""
+
+    def __post_init__(self):
+        if self.arch not in ARCHS:
+            raise ValueError(f"arch must be one of {', '.join(ARCHS)}; got {self.arch!r}")
+        _positive(self, "mp_rounds", "embed_size", "head_size", "mlp_size", "learning_rate")
+        _positive(self, "alpha_learning_rate", "init_alpha", "tau", "obs_clip")
+        if not 0.0 <= self.discount < 1.0:
+            raise ValueError(f"discount must be in [0, 1); got {self.discount!r}")
+        if not 0.0 <= self.random_action_prob <= 1.0:
+            raise ValueError(f"random_action_prob must be in [0, 1]; got {self.random_action_prob!r}")
+        if not self.tau <= 1.0:
+            raise ValueError(f"tau must be in (0, 1]; got {self.tau!r}")
+
+
+@dataclasses.dataclass(frozen=True)
+class BufferConfig:
+    """The device-resident hindsight replay buffer."""
+
+    capacity: int = 1_000_000
+    """Transitions the buffer holds (rounded down to whole episodes per env)."""
+    her_ratio: float = 0.8
+    """Fraction of sampled transitions whose goal is relabelled ("future" strategy)."""
+
+    def __post_init__(self):
+        _positive(self, "capacity")
+        if not 0.0 <= self.her_ratio <= 1.0:
+            raise ValueError(f"her_ratio must be in [0, 1]; got {self.her_ratio!r}")

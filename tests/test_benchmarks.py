@@ -43,3 +43,32 @@ def test_env_throughput_refuses_bad_input(args, needle):
 def test_ci_runs_the_readme_test_command():
     ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
     assert ci in (ROOT / "README.md").read_text()
+
+
+def test_update_throughput_writes_update_and_buffer_rows(tmp_path):
+    out = tmp_path / "rows.json"
+    script = ROOT / "benchmarks" / "update_throughput.py"
+    args = ["--blocks", "2", "--batch-sizes", "8", "--updates", "2", "--num-envs", "4", "--capacity", "2000"]
+    done = subprocess.run(
+        [sys.executable, str(script), *args, "--out", str(out)], capture_output=True, text=True, cwd=ROOT
+    )
+    assert done.returncode == 0, done.stderr
+    rows = json.loads(out.read_text())
+    kinds = [(r["kind"], r["arch"]) for r in rows]
+    assert kinds == [("buffer_add", None), ("buffer_sample", None), ("sac_update", "renn"), ("sac_update", "mlp")]
+    for row in rows:
+        assert row["ms_per_call"] > 0 and row["transitions_per_s"] > 0 and row["blocks"] == 2
+        assert {"device", "date", "versions", "command", "compile_s"} <= set(row)
+    assert rows[0]["bytes_per_transition"] > 0
+    assert "| sac_update | renn |" in done.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [(["--blocks", "10"], "--blocks"), (["--batch-sizes", "0"], "--batch-sizes"), (["--archs", "cnn"], "--archs")],
+)
+def test_update_throughput_refuses_bad_input(args, needle):
+    script = ROOT / "benchmarks" / "update_throughput.py"
+    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 2
+    assert needle in done.stderr and "Traceback" not in done.stderr

@@ -21,7 +21,7 @@ from flax import struct
 with contextlib.redirect_stdout(sys.stderr):  # MJX prints "Failed to import warp" on stdout
     from mujoco import mjx
 
-from stackjax.config import EnvConfig
+from stackjax.config import STEPS_PER_BLOCK, EnvConfig
 from stackjax.env import goals as goal_lib
 from stackjax.env import scene
 from stackjax.env.reward import blocks_placed, compute_reward, is_success
@@ -139,7 +139,7 @@ class StackEnv:
         data = jax.lax.fori_loop(0, self.config.physics.substeps, lambda _, d: mjx.step(self.mjx_model, d), data)
         obs = self._observe(data, state.obs.goal, state.obs.mask)
         step_count = state.step_count + 1
-        truncated = step_count >= 50 * jnp.sum(state.obs.mask)
+        truncated = step_count >= STEPS_PER_BLOCK * jnp.sum(state.obs.mask)
         key, key_reset = jax.random.split(state.key)
         fresh = self.reset(key_reset)
         keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(truncated, a, b), new, old)

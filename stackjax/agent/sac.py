@@ -1,0 +1,161 @@
+"""Goal-conditioned soft actor-critic: the agent's state, acting and one update step
+(SAC: Haarnoja et al. 2018, https://arxiv.org/abs/1812.05905; as used by Li et al.,
+ICRA 2020, https://arxiv.org/abs/1912.11032).
+
+Twin critics with Polyak-averaged targets, a tanh-Gaussian policy, automatic entropy
+tuning and epsilon-uniform exploration. Everything is a pure function of `SACState`;
+the normaliser's statistics live in it too, so they travel with the weights.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+
+import jax
+import jax.numpy as jnp
+import optax
+from flax import struct
+
+from stackjax.agent import losses
+from stackjax.agent.networks import Networks, make_networks
+from stackjax.agent.normalizer import NormalizerState, init_normalizer, normalize, update_normalizer
+from stackjax.config import AgentConfig
+from stackjax.env.stack import ACTION_SIZE, Observation
+from stackjax.her import Transition
+
+
+@struct.dataclass
+class SACState:
+    actor_params: dict
+    critic_params: dict  # both critics, leading axis 2
+    target_critic_params: dict
+    log_alpha: jax.Array  # [] log of the entropy temperature
+    actor_opt_state: optax.OptState
+    critic_opt_state: optax.OptState
+    alpha_opt_state: optax.OptState
+    normalizer: NormalizerState
+
+
+@dataclasses.dataclass(frozen=True)
+class SAC:
+    """The agent for observations with `num_slots` block slots. Its methods are pure
+    and jit-compatible; `config` and `num_slots` are static."""
+
+    config: AgentConfig
+    num_slots: int
+
+    @property
+    def networks(self) -> Networks:
+        return make_networks(self.config)
+
+    @property
+    def _optimizer(self) -> optax.GradientTransformation:
+        return optax.adam(self.config.learning_rate)
+
+    @property
+    def _alpha_optimizer(self) -> optax.GradientTransformation:
+        return optax.adam(self.config.alpha_learning_rate)
+
+    def init(self, key: jax.Array) -> SACState:
+        key_actor, key_critic = jax.random.split(key)
+        k = self.num_slots
+        obs = Observation(
+            robot=jnp.zeros((1, 10)),
+            blocks=jnp.zeros((1, k, 15)),
+            goal=jnp.zeros((1, k, 3)),
+            mask=jnp.ones((1, k), bool),
+        )
+        actor_params = self.networks.actor.init(key_actor, obs)
+        critic_params = self.networks.critic.init(key_critic, obs, jnp.zeros((1, ACTION_SIZE)))
+        log_alpha = jnp.log(jnp.asarray(self.config.init_alpha, jnp.float32))
+        return SACState(
+            actor_params=actor_params,
+            critic_params=critic_params,
+            target_critic_params=critic_params,
+            log_alpha=log_alpha,
+            actor_opt_state=self._optimizer.init(actor_params),
+            critic_opt_state=self._optimizer.init(critic_params),
+            alpha_opt_state=self._alpha_optimizer.init(log_alpha),
+            normalizer=init_normalizer(),
+        )
+
+    def normalize(self, state: SACState, obs: Observation) -> Observation:
+        return normalize(state.normalizer, obs, self.config.obs_clip)
+
+    def observe(self, state: SACState, obs: Observation) -> SACState:
+        """Add collected observations to the normaliser's statistics."""
+        return state.replace(normalizer=update_normalizer(state.normalizer, obs))
+
+    def act(self, state: SACState, obs: Observation, key: jax.Array, deterministic: bool = False) -> jax.Array:
+        """Actions [..., 4] for raw observations: the policy's mean if deterministic,
+        else a policy sample replaced by a uniform random action with probability
+        `random_action_prob`."""
+        mean, log_std = self.networks.actor.apply(state.actor_params, self.normalize(state, obs))
+        if deterministic:
+            return jnp.tanh(mean)
+        key_policy, key_uniform, key_coin = jax.random.split(key, 3)
+        action, _ = losses.sample_tanh_gaussian(mean, log_std, key_policy)
+        uniform = jax.random.uniform(key_uniform, action.shape, minval=-1.0, maxval=1.0)
+        explore = jax.random.bernoulli(key_coin, self.config.random_action_prob, action.shape[:-1])
+        return jnp.where(explore[..., None], uniform, action)
+
+    def update(self, state: SACState, batch: Transition, key: jax.Array) -> tuple[SACState, dict]:
+        """One gradient step of both critics, the actor and the temperature, then the
+        Polyak update of the target critics. All gradients come from the same
+        parameters, so XLA may run them side by side."""
+        c = self.config
+        networks = self.networks
+        obs, next_obs = self.normalize(state, batch.obs), self.normalize(state, batch.next_obs)
+        key_critic, key_actor = jax.random.split(key)
+        alpha = jnp.exp(state.log_alpha)
+
+        critic_grad_fn = jax.value_and_grad(losses.critic_loss, has_aux=True)
+        (_, critic_metrics), critic_grads = critic_grad_fn(
+            state.critic_params,
+            state.target_critic_params,
+            state.actor_params,
+            alpha,
+            networks,
+            obs,
+            batch.action,
+            batch.reward,
+            next_obs,
+            c.discount,
+            key_critic,
+        )
+        actor_grad_fn = jax.value_and_grad(losses.actor_loss, has_aux=True)
+        (_, (actor_metrics, log_prob)), actor_grads = actor_grad_fn(
+            state.actor_params, state.critic_params, alpha, networks, obs, key_actor
+        )
+        alpha_grad_fn = jax.value_and_grad(losses.alpha_loss, has_aux=True)
+        (_, alpha_metrics), alpha_grad = alpha_grad_fn(state.log_alpha, log_prob, c.target_entropy)
+
+        critic_updates, critic_opt_state = self._optimizer.update(critic_grads, state.critic_opt_state)
+        critic_params = optax.apply_updates(state.critic_params, critic_updates)
+        actor_updates, actor_opt_state = self._optimizer.update(actor_grads, state.actor_opt_state)
+        alpha_updates, alpha_opt_state = self._alpha_optimizer.update(alpha_grad, state.alpha_opt_state)
+        new_state = state.replace(
+            actor_params=optax.apply_updates(state.actor_params, actor_updates),
+            critic_params=critic_params,
+            target_critic_params=optax.incremental_update(critic_params, state.target_critic_params, c.tau),
+            log_alpha=optax.apply_updates(state.log_alpha, alpha_updates),
+            actor_opt_state=actor_opt_state,
+            critic_opt_state=critic_opt_state,
+            alpha_opt_state=alpha_opt_state,
+        )
+        metrics = {**critic_metrics, **actor_metrics, **alpha_metrics, "alpha": alpha}
+        return new_state, metrics
+
+    def update_many(
+        self, state: SACState, sample: Callable[[jax.Array], Transition], key: jax.Array, num_updates: int
+    ) -> tuple[SACState, dict]:
+        """`num_updates` scanned updates, each on a fresh batch `sample(key)`; metrics
+        are the mean over the updates."""
+
+        def body(state, key):
+            key_sample, key_update = jax.random.split(key)
+            return self.update(state, sample(key_sample), key_update)
+
+        state, metrics = jax.lax.scan(body, state, jax.random.split(key, num_updates))
+        return state, jax.tree.map(jnp.mean, metrics)

@@ -1,0 +1,202 @@
+"""A device-resident hindsight experience replay buffer (HER, Andrychowicz et al. 2017,
+https://arxiv.org/abs/1707.01495), written as flashbax-style pure functions.
+
+Storage is by episode: every env owns a ring of episode rows in fixed [R, T + 1, ...]
+arrays, written in place by scatters (jit `add` with `donate_argnums=0`). A row becomes
+sampleable once its episode is truncated, and stops being sampleable the moment its env
+starts overwriting it. `sample` draws transitions uniformly over all stored transitions
+and relabels a `her_ratio` fraction of goals with the "future" strategy: the achieved
+block positions at a uniformly drawn later step of the same episode.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import numbers
+from collections.abc import Callable
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from stackjax.config import BufferConfig
+from stackjax.env.reward import compute_reward
+from stackjax.env.stack import ACTION_SIZE, BLOCK_FEATURES, GOAL_FEATURES, ROBOT_FEATURES, Observation
+
+_FLOAT_BYTES, _BOOL_BYTES, _INT_BYTES = 4, 1, 4
+
+
+@struct.dataclass
+class BufferState:
+    """Episode rows; row r = env * rows_per_env + j belongs to env `r // rows_per_env`."""
+
+    robot: jax.Array  # [R, T+1, 10] observation t of the row's episode (t = T: after the last action)
+    blocks: jax.Array  # [R, T+1, K, 15]
+    action: jax.Array  # [R, T, 4] action taken in observation t
+    goal: jax.Array  # [R, K, 3] desired goal of the episode
+    mask: jax.Array  # [R, K] bool, active blocks of the episode
+    length: jax.Array  # [R] int32 transitions of the completed episode; 0 while empty or being written
+    row: jax.Array  # [E] int32 row each env is writing
+    step: jax.Array  # [E] int32 next transition index of each env within its row
+
+
+@struct.dataclass
+class Transition:
+    """A sampled batch."""
+
+    obs: Observation  # [B, ...] goal possibly relabelled
+    action: jax.Array  # [B, 4]
+    reward: jax.Array  # [B] float32, compute_reward on next_obs with the (relabelled) goal
+    next_obs: Observation  # [B, ...] same goal and mask as obs
+
+
+@dataclasses.dataclass(frozen=True)
+class HERBuffer:
+    """The buffer's pure functions and its static sizes.
+
+    `add(state, obs, action, next_obs, truncated)` takes a step of all E envs: obs [E]
+    (what each action was taken in), action [E, 4], next_obs [E] (the observation after
+    the action, before any auto-reset) and truncated [E] bool. `sample(state, key,
+    batch_size)` needs `batch_size` static under jit and at least one complete episode
+    (`can_sample`).
+    """
+
+    init: Callable[[], BufferState]
+    add: Callable[[BufferState, Observation, jax.Array, Observation, jax.Array], BufferState]
+    sample: Callable[[BufferState, jax.Array, int], Transition]
+    can_sample: Callable[[BufferState], jax.Array]
+    num_transitions: Callable[[BufferState], jax.Array]
+    capacity: int  # transitions of storage: num_envs * rows_per_env * max_episode_steps
+    rows_per_env: int
+    num_envs: int
+    max_episode_steps: int
+    num_slots: int
+    her_ratio: float
+
+
+def bytes_per_transition(num_slots: int, max_episode_steps: int) -> float:
+    """Storage bytes per transition of capacity, amortised over an episode row (the
+    T + 1 observations, T actions, goal, mask and length). The [E] write cursors
+    (8 bytes per env) are left out."""
+    k, t = num_slots, max_episode_steps
+    obs_bytes = (ROBOT_FEATURES + k * BLOCK_FEATURES) * _FLOAT_BYTES
+    row_bytes = (
+        (t + 1) * obs_bytes
+        + t * ACTION_SIZE * _FLOAT_BYTES
+        + k * GOAL_FEATURES * _FLOAT_BYTES
+        + k * _BOOL_BYTES
+        + _INT_BYTES
+    )
+    return row_bytes / t
+
+
+def _check_positive(**values: int) -> None:
+    for name, value in values.items():
+        # numbers.Integral admits numpy ints; sizes become static Python ints below.
+        if isinstance(value, bool) or not (isinstance(value, numbers.Integral) and value > 0):
+            raise ValueError(f"{name} must be a positive integer; got {value!r}")
+
+
+def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int, num_slots: int) -> HERBuffer:
+    """A HER buffer for `num_envs` lockstep envs, episodes of up to `max_episode_steps`
+    transitions and `num_slots` (K) block slots. Capacity rounds down to whole episode
+    rows per env; each env needs at least 2 rows (one complete while one is written)."""
+    _check_positive(num_envs=num_envs, max_episode_steps=max_episode_steps, num_slots=num_slots)
+    e, t_max, k = int(num_envs), int(max_episode_steps), int(num_slots)
+    rows_per_env = config.capacity // (e * t_max)
+    if rows_per_env < 2:
+        raise ValueError(
+            f"capacity {config.capacity} gives {rows_per_env} episode rows per env; need at least 2, "
+            f"so capacity >= {2 * e * t_max} (2 x num_envs {e} x max_episode_steps {t_max})"
+        )
+    num_rows = e * rows_per_env
+    her_ratio = float(config.her_ratio)
+
+    def init() -> BufferState:
+        return BufferState(
+            robot=jnp.zeros((num_rows, t_max + 1, ROBOT_FEATURES), jnp.float32),
+            blocks=jnp.zeros((num_rows, t_max + 1, k, BLOCK_FEATURES), jnp.float32),
+            action=jnp.zeros((num_rows, t_max, ACTION_SIZE), jnp.float32),
+            goal=jnp.zeros((num_rows, k, GOAL_FEATURES), jnp.float32),
+            mask=jnp.zeros((num_rows, k), bool),
+            length=jnp.zeros(num_rows, jnp.int32),
+            row=jnp.arange(e, dtype=jnp.int32) * rows_per_env,  # each env starts at its ring's first row
+            step=jnp.zeros(e, jnp.int32),
+        )
+
+    def add(
+        state: BufferState, obs: Observation, action: jax.Array, next_obs: Observation, truncated: jax.Array
+    ) -> BufferState:
+        row, step = state.row, state.step  # [E], [E]
+        # An episode longer than T would write out of bounds: end its row at T instead.
+        done = jnp.asarray(truncated, bool) | (step + 1 >= t_max)  # [E]
+        # Every env writes a distinct row, so these scatters never collide. next_obs goes
+        # to t+1 on every step: the next add overwrites it with the same observation
+        # unless the episode ended, and this avoids a select over the whole buffer.
+        robot = state.robot.at[row, step].set(obs.robot).at[row, step + 1].set(next_obs.robot)
+        blocks = state.blocks.at[row, step].set(obs.blocks).at[row, step + 1].set(next_obs.blocks)
+        new_action = state.action.at[row, step].set(action)
+        goal = state.goal.at[row].set(obs.goal)  # constant within an episode
+        mask = state.mask.at[row].set(obs.mask)
+        ring_start = (row // rows_per_env) * rows_per_env  # [E]
+        next_row = jnp.where(done, ring_start + (row - ring_start + 1) % rows_per_env, row)  # [E]
+        # Completed rows get their length; the row an env moves on to is being
+        # overwritten from now on, so it leaves the sampleable set (rows_per_env >= 2
+        # makes next_row != row for finished envs, and unfinished rows are already 0).
+        length = state.length.at[row].set(jnp.where(done, step + 1, 0)).at[next_row].set(0)
+        return BufferState(
+            robot=robot,
+            blocks=blocks,
+            action=new_action,
+            goal=goal,
+            mask=mask,
+            length=length,
+            row=next_row,
+            step=jnp.where(done, 0, step + 1),
+        )
+
+    def sample(state: BufferState, key: jax.Array, batch_size: int) -> Transition:
+        key_index, key_her, key_future = jax.random.split(key, 3)
+        length = state.length  # [R]
+        ends = jnp.cumsum(length)  # [R] transitions up to and including each row
+        total = jnp.maximum(ends[-1], 1)  # an empty buffer samples garbage rather than failing
+        # One uniform draw over all stored transitions; empty rows have zero width in `ends`.
+        u = jax.random.randint(key_index, (batch_size,), 0, total, jnp.int32)  # [B]
+        row = jnp.searchsorted(ends, u, side="right").astype(jnp.int32)  # [B]
+        row = jnp.minimum(row, num_rows - 1)  # only reachable when the buffer is empty
+        ep_len = length[row]  # [B]
+        t = u - (ends[row] - ep_len)  # [B] in [0, ep_len)
+        # "future" strategy: a uniform step f in [t, ep_len - 1]; its achieved goal is the
+        # block positions after transition f, observation f + 1.
+        uniform = jax.random.uniform(key_future, (batch_size,))  # [B]
+        future = t + jnp.floor(uniform * (ep_len - t)).astype(jnp.int32)  # [B]
+        future = jnp.minimum(future, ep_len - 1)  # float rounding can reach ep_len
+        mask = state.mask[row]  # [B, K]
+        achieved = state.blocks[row, future + 1, :, :GOAL_FEATURES]  # [B, K, 3]
+        achieved = jnp.where(mask[..., None], achieved, 0.0)  # padded slots keep a zero goal
+        relabel = jax.random.bernoulli(key_her, her_ratio, (batch_size,))  # [B]
+        goal = jnp.where(relabel[:, None, None], achieved, state.goal[row])  # [B, K, 3]
+        obs = Observation(robot=state.robot[row, t], blocks=state.blocks[row, t], goal=goal, mask=mask)
+        next_obs = Observation(robot=state.robot[row, t + 1], blocks=state.blocks[row, t + 1], goal=goal, mask=mask)
+        reward = compute_reward(next_obs.block_pos, next_obs.gripper_pos, goal, mask)  # [B]
+        return Transition(obs=obs, action=state.action[row, t], reward=reward, next_obs=next_obs)
+
+    def can_sample(state: BufferState) -> jax.Array:
+        return jnp.any(state.length > 0)  # [] bool
+
+    def num_transitions(state: BufferState) -> jax.Array:
+        return jnp.sum(state.length).astype(jnp.int32)  # []
+
+    return HERBuffer(
+        init=init,
+        add=add,
+        sample=sample,
+        can_sample=can_sample,
+        num_transitions=num_transitions,
+        capacity=num_rows * t_max,
+        rows_per_env=rows_per_env,
+        num_envs=e,
+        max_episode_steps=t_max,
+        num_slots=k,
+        her_ratio=her_ratio,
+    )

@@ -1,0 +1,142 @@
+"""SAC: the tanh-Gaussian log-density, exploration, the update's target and temperature
+rules, and learning a goal-reaching task from sparse rewards with the HER buffer."""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from stackjax.agent.losses import sample_tanh_gaussian
+from stackjax.agent.sac import SAC
+from stackjax.config import AgentConfig, BufferConfig
+from stackjax.env.reach import PointReach
+from stackjax.her import Transition, make_her_buffer
+from tests.test_networks import random_obs
+
+B, K = 64, 3
+
+
+def test_tanh_gaussian_log_prob_is_the_change_of_variables_density():
+    mean = jnp.array([[0.3, -1.0, 2.0, 0.0]])
+    log_std = jnp.array([[-0.5, 0.2, -1.0, 0.0]])
+    action, log_prob = sample_tanh_gaussian(mean, log_std, jax.random.key(0))
+    u = jnp.arctanh(action)
+    std = jnp.exp(log_std)
+    gaussian = -0.5 * ((u - mean) / std) ** 2 - log_std - 0.5 * jnp.log(2 * jnp.pi)
+    expected = jnp.sum(gaussian - jnp.log(1 - action**2), -1)
+    np.testing.assert_allclose(log_prob, expected, rtol=1e-4)
+    assert np.all(np.abs(action) < 1)
+
+
+def batch(key) -> Transition:
+    key_obs, key_next, key_action, key_reward = jax.random.split(key, 4)
+    return Transition(
+        obs=random_obs(key_obs, K, 2, B),
+        action=jax.random.uniform(key_action, (B, 4), minval=-1, maxval=1),
+        reward=-jax.random.randint(key_reward, (B,), 0, 3).astype(jnp.float32),
+        next_obs=random_obs(key_next, K, 2, B),
+    )
+
+
+@pytest.mark.parametrize("arch", ["renn", "mlp"])
+def test_exploration(arch):
+    obs = random_obs(jax.random.key(1), K, 2, 4000)
+    greedy = SAC(AgentConfig(arch=arch, random_action_prob=0.0), K)
+    state = greedy.init(jax.random.key(0))
+    deterministic = greedy.act(state, obs, jax.random.key(2), deterministic=True)
+    mean, _ = greedy.networks.actor.apply(state.actor_params, greedy.normalize(state, obs))
+    np.testing.assert_allclose(deterministic, jnp.tanh(mean), atol=1e-6)
+    # every explored action is in range; with p = 1 they are uniform on [-1, 1]
+    uniform = SAC(AgentConfig(arch=arch, random_action_prob=1.0), K).act(state, obs, jax.random.key(3))
+    assert np.all(np.abs(uniform) <= 1)
+    np.testing.assert_allclose(uniform.mean(), 0.0, atol=0.02)
+    np.testing.assert_allclose(uniform.var(), 1 / 3, atol=0.02)
+    # with p = 0.1, a tenth of the actions are replaced
+    sampled = greedy.act(state, obs, jax.random.key(4))
+    mixed = SAC(AgentConfig(arch=arch, random_action_prob=0.1), K).act(state, obs, jax.random.key(4))
+    replaced = np.any(np.asarray(mixed) != np.asarray(sampled), axis=-1).mean()
+    assert 0.08 < replaced < 0.12
+
+
+def test_update_moves_targets_by_tau_and_is_finite():
+    sac = SAC(AgentConfig(tau=0.05), K)
+    state = sac.init(jax.random.key(0))
+    new, metrics = jax.jit(sac.update)(state, batch(jax.random.key(1)), jax.random.key(2))
+    expected = jax.tree.map(lambda t, o: 0.95 * t + 0.05 * o, state.target_critic_params, new.critic_params)
+    jax.tree.map(lambda a, b: np.testing.assert_allclose(a, b, atol=1e-6), new.target_critic_params, expected)
+    changed = jax.tree.map(lambda a, b: bool(np.any(a != b)), state.actor_params, new.actor_params)
+    assert all(jax.tree.leaves(changed))
+    assert set(metrics) >= {"critic_loss", "actor_loss", "alpha", "entropy", "q", "target_q", "alpha_loss"}
+    assert all(np.isfinite(v) for v in jax.tree.leaves(metrics))
+
+
+@pytest.mark.parametrize("target_entropy, direction", [(10.0, 1), (-100.0, -1)])
+def test_temperature_follows_the_entropy_target(target_entropy, direction):
+    sac = SAC(AgentConfig(target_entropy=target_entropy, alpha_learning_rate=1e-2), K)
+    state = sac.init(jax.random.key(0))
+    new, _ = jax.jit(sac.update)(state, batch(jax.random.key(1)), jax.random.key(2))
+    assert np.sign(float(new.log_alpha - state.log_alpha)) == direction
+
+
+def test_critic_regresses_onto_rewards_without_discount():
+    sac = SAC(AgentConfig(discount=0.0, learning_rate=1e-3), K)
+    state = sac.init(jax.random.key(0))
+    data = batch(jax.random.key(1))
+    state, first = sac.update_many(state, lambda key: data, jax.random.key(2), 1)
+    state, last = jax.jit(lambda s: sac.update_many(s, lambda key: data, jax.random.key(3), 300))(state)
+    assert float(last["critic_loss"]) < 0.1 * float(first["critic_loss"])
+
+
+def evaluate(sac, agent, env, key, num_envs=64):
+    """Success rate of the deterministic policy over one episode per env."""
+
+    def body(state, _):
+        action = sac.act(agent, state.obs, key, deterministic=True)
+        state = jax.vmap(env.step)(state, action)
+        return state, state.success & state.truncated
+
+    state = jax.vmap(env.reset)(jax.random.split(key, num_envs))
+    _, success = jax.lax.scan(body, state, None, env.max_episode_steps)
+    return float(success.sum() / num_envs)
+
+
+@pytest.mark.parametrize("arch", ["renn", "mlp"])
+def test_sac_with_her_learns_to_reach_goals(arch):
+    """From sparse -1/0 rewards: a random policy reaches ~3 % of goals; after 40
+    episodes of 32 envs with HER, the greedy policy must reach >= 80 %."""
+    num_envs, updates_per_step, batch_size = 32, 2, 256
+    env = PointReach(num_slots=2)  # one active slot, one padded
+    sac = SAC(AgentConfig(arch=arch, tau=0.01, target_entropy=-4.0), env.num_slots)
+    steps = env.max_episode_steps
+    buffer = make_her_buffer(BufferConfig(capacity=num_envs * steps * 20), num_envs, steps, env.num_slots)
+
+    def env_step(carry, key, learn: bool):
+        agent, env_state, buffer_state = carry
+        key_act, key_update = jax.random.split(key)
+        action = sac.act(agent, env_state.obs, key_act)
+        next_state = jax.vmap(env.step)(env_state, action)
+        buffer_state = buffer.add(buffer_state, env_state.obs, action, next_state.final_obs, next_state.truncated)
+        agent = sac.observe(agent, env_state.obs)
+        if learn:
+            sample = lambda k: buffer.sample(buffer_state, k, batch_size)
+            agent, _ = sac.update_many(agent, sample, key_update, updates_per_step)
+        return (agent, next_state, buffer_state), None
+
+    def episode(carry, key, learn):
+        carry, _ = jax.lax.scan(lambda c, k: env_step(c, k, learn), carry, jax.random.split(key, steps))
+        return carry
+
+    episode = jax.jit(episode, static_argnums=2)
+
+    key_init, key_env, key_warmup, key_train, key_eval = jax.random.split(jax.random.key(0), 5)
+    agent = sac.init(key_init)
+    before = evaluate(sac, agent, env, key_eval)
+    carry = (agent, jax.vmap(env.reset)(jax.random.split(key_env, num_envs)), buffer.init())
+    carry = episode(carry, key_warmup, False)
+    for key in jax.random.split(key_train, 40):
+        carry = episode(carry, key, True)
+    after = evaluate(sac, carry[0], env, key_eval)
+    assert before < 0.2
+    assert after >= 0.8, f"success {after:.2f} after training (before: {before:.2f})"
