@@ -3,23 +3,70 @@ and one-line errors with exit code 2 for values that parse but are invalid."""
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
+import io
+import re
 import sys
 from collections.abc import Callable
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import tyro
 
 T = TypeVar("T")
 
 
-def parse_or_exit(cls: type[T], argv: list[str] | None, check: Callable[[T], None] | None = None) -> T:
-    """Parse `argv` into `cls`; on a ValueError from `check` print `error: ...` on one
-    line to stderr and exit with code 2 (tyro itself exits 2 on malformed flags)."""
-    args = tyro.cli(cls, args=argv)
+def parse_or_exit(
+    cls: type[T], argv: list[str] | None, check: Callable[[T], None] | None = None, default: T | None = None
+) -> T:
+    """Parse `argv` into `cls` (starting from `default`, if given); a ValueError from
+    the dataclass's own validation or from `check` prints `error: ...` on one line to
+    stderr, naming the flag, and exits with code 2 (tyro itself exits 2 on malformed
+    flags, whose boxed message is reduced to its first line here)."""
+    fields = _field_names(cls)
+    captured = io.StringIO()
+    try:
+        with contextlib.redirect_stderr(captured):
+            args = tyro.cli(cls, args=argv, default=default)
+    except SystemExit as exit:
+        if exit.code:
+            exit_with_error(_tyro_message(captured.getvalue()), fields)
+        raise
+    finally:
+        sys.stderr.write("" if sys.exc_info()[0] is SystemExit else captured.getvalue())
     try:
         if check is not None:
             check(args)
     except ValueError as error:
-        print(f"error: {error}", file=sys.stderr)
-        raise SystemExit(2) from None
+        exit_with_error(str(error), fields)
     return args
+
+
+def _tyro_message(text: str) -> str:
+    """The message of tyro's error report: the part after its title, up to the next
+    rule, with box characters removed (as a box on a terminal, plain otherwise) and
+    without tyro's "Error parsing <Class>:" prefix."""
+    flat = " ".join(line.strip().strip("│╭╮╰╯|+").strip() for line in text.splitlines())
+    parts = [part.strip() for part in re.split(r"[─-]{5,}", flat) if part.strip()]
+    message = parts[1] if len(parts) > 1 else (parts[0] if parts else "invalid arguments")
+    return re.sub(r"^Error parsing [A-Za-z]+: ", "", message)
+
+
+def exit_with_error(message: str, fields: set[str] = frozenset()) -> None:
+    """Print `error: message` on one line and exit 2. A message that starts with a
+    config field's name (`num_envs must ...`) names its flag instead (`--num-envs`)."""
+    first = re.match(r"[a-z_]+", message)
+    if first and first.group(0) in fields:
+        message = "--" + first.group(0).replace("_", "-") + message[first.end() :]
+    print(f"error: {' '.join(message.split())}", file=sys.stderr)
+    raise SystemExit(2) from None
+
+
+def _field_names(cls: Any) -> set[str]:
+    """Field names of a dataclass and of the dataclasses nested in it."""
+    names = set()
+    for field in dataclasses.fields(cls) if dataclasses.is_dataclass(cls) else ():
+        names.add(field.name)
+        if dataclasses.is_dataclass(field.default):
+            names |= _field_names(type(field.default))
+    return names

@@ -8,7 +8,10 @@ command-line tools (tyro reads them).
 from __future__ import annotations
 
 import dataclasses
-from typing import Literal
+import pathlib
+from typing import Annotated, Literal
+
+import tyro
 
 Task = Literal["pick_and_place", "tower", "multi_tower", "pyramid"]
 Impl = Literal["jax", "warp"]
@@ -181,3 +184,78 @@ class BufferConfig:
         _positive(self, "capacity")
         if not 0.0 <= self.her_ratio <= 1.0:
             raise ValueError(f"her_ratio must be in [0, 1]; got {self.her_ratio!r}")
+
+
+Curriculum = Literal["sequential", "uniform", "direct"]
+CURRICULA: tuple[str, ...] = ("sequential", "uniform", "direct")
+Preset = Literal["gpu", "cpu", "smoke"]
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainConfig:
+    """Train a ReNN (or MLP) SAC agent with hindsight relabelling to stack blocks.
+
+    The defaults shown are those of the device found (`stackjax.train.PRESETS`);
+    --preset picks another set, and explicit flags override either."""
+
+    blocks: int = 6
+    """Blocks of the final tower (1-9); also the padded block slots of every stage."""
+    curriculum: Curriculum = "sequential"
+    """sequential: pick-and-place 1, 2 blocks, then towers of 2..blocks, advancing on
+    evaluation success; uniform: each episode draws 1..blocks active cubes; direct:
+    tower of `blocks` from scratch."""
+    num_envs: int = 4096
+    """Parallel environments."""
+    batch_size: int = 4096
+    """SGD batch size."""
+    updates_per_step: int = 4
+    """SGD updates per vectorised env step."""
+    total_steps: int = 100_000_000
+    """Budget in env steps over all stages (one vectorised step of E envs counts E)."""
+    chunk_steps: int = 100
+    """Vectorised env steps per compiled training chunk; the host logs between chunks."""
+    seed: int = 0
+    """Random seed."""
+    run_dir: pathlib.Path | None = None
+    """Where checkpoints, metrics.jsonl and TensorBoard logs go
+    (None: runs/<curriculum>-<arch>-blocks<N>-seed<S>)."""
+    resume: bool = False
+    """Continue from the latest checkpoint in --run-dir."""
+    eval_every: int = 2_000_000
+    """Env steps between evaluations (and checkpoints)."""
+    eval_episodes: int = 100
+    """Episodes per evaluation, run in parallel with the deterministic policy."""
+    advance_threshold: float = 0.8
+    """Evaluation success that moves the sequential curriculum to its next stage (and
+    ends training in the final stage, with --stop-at-threshold)."""
+    stop_at_threshold: bool = True
+    """Stop when the final stage's evaluation success reaches --advance-threshold."""
+    impl: Impl = "jax"
+    """MJX implementation: jax or warp."""
+    progress: bool = True
+    """Show a progress bar."""
+    preset: Preset | None = None
+    """Defaults to start from: gpu, cpu or smoke (a CPU run of a few minutes); None: the
+    device's own."""
+    agent: Annotated[AgentConfig, tyro.conf.OmitArgPrefixes] = AgentConfig()
+    """The agent."""
+    buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(capacity=10_000_000)
+    """The replay buffer."""
+
+    def __post_init__(self):
+        _in_range("blocks", self.blocks, MIN_BLOCKS, MAX_BLOCKS)
+        if self.curriculum not in CURRICULA:
+            raise ValueError(f"curriculum must be one of {', '.join(CURRICULA)}; got {self.curriculum!r}")
+        if self.impl not in IMPLS:
+            raise ValueError(f"impl must be one of {', '.join(IMPLS)}; got {self.impl!r}")
+        _positive(self, "num_envs", "batch_size", "updates_per_step", "total_steps", "chunk_steps")
+        _positive(self, "eval_every", "eval_episodes")
+        if not 0.0 <= self.advance_threshold <= 1.0:
+            raise ValueError(f"advance_threshold must be in [0, 1]; got {self.advance_threshold!r}")
+        if self.run_dir is not None and self.run_dir.is_file():
+            raise ValueError(f"run_dir is a file: {self.run_dir}")
+        longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
+        if self.buffer.capacity < longest:
+            raise ValueError(
+                f"capacity must hold two {self.blocks}-block episodes per env: >= {longest}; got {self.buffer.capacity}"
+            )

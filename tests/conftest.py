@@ -4,8 +4,14 @@ seconds, so compiled functions live in session-scoped fixtures and are reused.""
 from __future__ import annotations
 
 import os
+import tempfile
 
 os.environ.setdefault("JAX_PLATFORMS", "cpu")
+os.environ.setdefault("MUJOCO_GL", "egl")
+# Many tests compile the same programs (stages of one shape, resumed runs, CLI
+# subprocesses); a persistent cache shared by the test processes compiles each once.
+os.environ.setdefault("JAX_COMPILATION_CACHE_DIR", os.path.join(tempfile.gettempdir(), "stackjax-test-jax-cache"))
+os.environ.setdefault("JAX_PERSISTENT_CACHE_MIN_COMPILE_TIME_SECS", "1")
 
 import jax
 import pytest

@@ -1,5 +1,5 @@
 """SAC: the tanh-Gaussian log-density, exploration, the update's target and temperature
-rules, and learning a goal-reaching task from sparse rewards with the HER buffer."""
+rules. Learning with the HER buffer is tested through the training loop (test_train)."""
 
 from __future__ import annotations
 
@@ -10,9 +10,8 @@ import pytest
 
 from stackjax.agent.losses import sample_tanh_gaussian
 from stackjax.agent.sac import SAC
-from stackjax.config import AgentConfig, BufferConfig
-from stackjax.env.reach import PointReach
-from stackjax.her import Transition, make_her_buffer
+from stackjax.config import AgentConfig
+from stackjax.her import Transition
 from tests.test_networks import random_obs
 
 B, K = 64, 3
@@ -87,56 +86,3 @@ def test_critic_regresses_onto_rewards_without_discount():
     state, first = sac.update_many(state, lambda key: data, jax.random.key(2), 1)
     state, last = jax.jit(lambda s: sac.update_many(s, lambda key: data, jax.random.key(3), 300))(state)
     assert float(last["critic_loss"]) < 0.1 * float(first["critic_loss"])
-
-
-def evaluate(sac, agent, env, key, num_envs=64):
-    """Success rate of the deterministic policy over one episode per env."""
-
-    def body(state, _):
-        action = sac.act(agent, state.obs, key, deterministic=True)
-        state = jax.vmap(env.step)(state, action)
-        return state, state.success & state.truncated
-
-    state = jax.vmap(env.reset)(jax.random.split(key, num_envs))
-    _, success = jax.lax.scan(body, state, None, env.max_episode_steps)
-    return float(success.sum() / num_envs)
-
-
-@pytest.mark.parametrize("arch", ["renn", "mlp"])
-def test_sac_with_her_learns_to_reach_goals(arch):
-    """From sparse -1/0 rewards: a random policy reaches ~3 % of goals; after 40
-    episodes of 32 envs with HER, the greedy policy must reach >= 80 %."""
-    num_envs, updates_per_step, batch_size = 32, 2, 256
-    env = PointReach(num_slots=2)  # one active slot, one padded
-    sac = SAC(AgentConfig(arch=arch, tau=0.01, target_entropy=-4.0), env.num_slots)
-    steps = env.max_episode_steps
-    buffer = make_her_buffer(BufferConfig(capacity=num_envs * steps * 20), num_envs, steps, env.num_slots)
-
-    def env_step(carry, key, learn: bool):
-        agent, env_state, buffer_state = carry
-        key_act, key_update = jax.random.split(key)
-        action = sac.act(agent, env_state.obs, key_act)
-        next_state = jax.vmap(env.step)(env_state, action)
-        buffer_state = buffer.add(buffer_state, env_state.obs, action, next_state.final_obs, next_state.truncated)
-        agent = sac.observe(agent, env_state.obs)
-        if learn:
-            sample = lambda k: buffer.sample(buffer_state, k, batch_size)
-            agent, _ = sac.update_many(agent, sample, key_update, updates_per_step)
-        return (agent, next_state, buffer_state), None
-
-    def episode(carry, key, learn):
-        carry, _ = jax.lax.scan(lambda c, k: env_step(c, k, learn), carry, jax.random.split(key, steps))
-        return carry
-
-    episode = jax.jit(episode, static_argnums=2)
-
-    key_init, key_env, key_warmup, key_train, key_eval = jax.random.split(jax.random.key(0), 5)
-    agent = sac.init(key_init)
-    before = evaluate(sac, agent, env, key_eval)
-    carry = (agent, jax.vmap(env.reset)(jax.random.split(key_env, num_envs)), buffer.init())
-    carry = episode(carry, key_warmup, False)
-    for key in jax.random.split(key_train, 40):
-        carry = episode(carry, key, True)
-    after = evaluate(sac, carry[0], env, key_eval)
-    assert before < 0.2
-    assert after >= 0.8, f"success {after:.2f} after training (before: {before:.2f})"

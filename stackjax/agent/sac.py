@@ -72,7 +72,7 @@ class SAC:
         return SACState(
             actor_params=actor_params,
             critic_params=critic_params,
-            target_critic_params=critic_params,
+            target_critic_params=jax.tree.map(jnp.copy, critic_params),  # own buffers: donation-safe
             log_alpha=log_alpha,
             actor_opt_state=self._optimizer.init(actor_params),
             critic_opt_state=self._optimizer.init(critic_params),
@@ -87,7 +87,7 @@ class SAC:
         """Add collected observations to the normaliser's statistics."""
         return state.replace(normalizer=update_normalizer(state.normalizer, obs))
 
-    def act(self, state: SACState, obs: Observation, key: jax.Array, deterministic: bool = False) -> jax.Array:
+    def act(self, state: SACState, obs: Observation, key: jax.Array | None, deterministic: bool = False) -> jax.Array:
         """Actions [..., 4] for raw observations: the policy's mean if deterministic,
         else a policy sample replaced by a uniform random action with probability
         `random_action_prob`."""

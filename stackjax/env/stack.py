@@ -90,6 +90,11 @@ class StackEnv:
     def dt(self) -> float:
         return self.config.physics.control_dt
 
+    @property
+    def max_episode_steps(self) -> int:
+        """Steps of the longest episode (every cube active)."""
+        return self.config.max_episode_steps
+
     # -- episode start ---------------------------------------------------------------
 
     def reset(self, key: jax.Array) -> State:

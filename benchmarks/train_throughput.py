@@ -1,0 +1,167 @@
+"""Training throughput: env steps and SGD updates per second of the whole training
+iteration (env step of all envs -> HER insert -> K updates, one compiled chunk),
+beside the raw environment's env steps per second at the same blocks and num_envs,
+and the compile time of a stage. Prints a table and writes a JSON list of rows.
+
+  python benchmarks/train_throughput.py --blocks 1 6 --num-envs 4096 \
+      --out benchmarks/results/train_throughput_h100.json
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import pathlib
+import sys
+import time
+
+import jax
+import numpy as np
+from env_throughput import measure_mjx  # same directory: the raw env figure, measured the same way
+
+from stackjax.agent.sac import SAC
+from stackjax.cli import parse_or_exit
+from stackjax.config import ARCHS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, EnvConfig, TrainConfig
+from stackjax.curriculum import make_stages
+from stackjax.env.stack import StackEnv
+from stackjax.provenance import device_name, utc_now, versions
+from stackjax.train import make_train
+
+
+@dataclasses.dataclass(frozen=True)
+class Args:
+    """Measure the training iteration's throughput beside the raw environment's."""
+
+    blocks: tuple[int, ...] = (1, 3, 6)
+    """Tower sizes to measure (direct curriculum: one stage each)."""
+    num_envs: tuple[int, ...] = (4096,)
+    """Parallel env counts."""
+    batch_size: int = 4096
+    """SGD batch size."""
+    updates_per_step: int = 4
+    """SGD updates per vectorised env step."""
+    arch: str = "renn"
+    """Agent architecture (renn, mlp)."""
+    chunk_steps: int = 100
+    """Vectorised env steps per compiled chunk."""
+    timed_chunks: int = 3
+    """Chunks timed after the buffer holds a finished episode."""
+    capacity: int = 10_000_000
+    """Replay capacity in transitions."""
+    raw_steps: int = 200
+    """Control steps of the raw-environment measurement."""
+    seed: int = 0
+    """Random seed."""
+    out: pathlib.Path | None = None
+    """Write the JSON rows here."""
+
+
+def measure_training(config: TrainConfig, timed_chunks: int) -> dict:
+    stage = make_stages(config)[0]
+    trainer = make_train(config, stage)
+    agent = SAC(config.agent, config.blocks).init(jax.random.key(config.seed))
+    state = trainer.init(jax.random.key(config.seed + 1), agent)
+    start = time.perf_counter()
+    chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
+    compile_s = time.perf_counter() - start
+    # Updates start once every env has finished an episode: warm up past that.
+    warmup = math.ceil(STEPS_PER_BLOCK * config.blocks / config.chunk_steps) + 1
+    for _ in range(warmup):
+        state, metrics = chunk(state)
+    jax.block_until_ready(metrics)
+    start = time.perf_counter()
+    updates = 0
+    for _ in range(timed_chunks):
+        state, metrics = chunk(state)
+        updates += int(metrics["updates"])  # waits for the chunk
+    seconds = time.perf_counter() - start
+    return {
+        "env_steps_per_s": trainer.env_steps_per_chunk * timed_chunks / seconds,
+        "updates_per_s": updates / seconds,
+        "compile_s": compile_s,
+    }
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parse_or_exit(Args, argv, check=check)
+    common = {"device": device_name(), "date": utc_now(), "versions": versions(), "command": " ".join(sys.argv)}
+    rows = []
+    for blocks in args.blocks:
+        for num_envs in args.num_envs:
+            config = TrainConfig(
+                blocks=blocks,
+                curriculum="direct",
+                num_envs=num_envs,
+                batch_size=args.batch_size,
+                updates_per_step=args.updates_per_step,
+                chunk_steps=args.chunk_steps,
+                seed=args.seed,
+                progress=False,
+                agent=AgentConfig(arch=args.arch),
+                buffer=BufferConfig(capacity=args.capacity),
+            )
+            trained = measure_training(config, args.timed_chunks)
+            raw, raw_compile_s = measure_mjx(StackEnv(EnvConfig("tower", blocks)), num_envs, args.raw_steps, args.seed)
+            rows.append(
+                {
+                    "blocks": blocks,
+                    "num_envs": num_envs,
+                    "arch": args.arch,
+                    "batch_size": args.batch_size,
+                    "updates_per_step": args.updates_per_step,
+                    "train_env_steps_per_s": round(trained["env_steps_per_s"], 1),
+                    "updates_per_s": round(trained["updates_per_s"], 1),
+                    "raw_env_steps_per_s": round(raw, 1),
+                    "train_over_raw": round(trained["env_steps_per_s"] / raw, 3),
+                    "compile_s": round(trained["compile_s"], 2),
+                    "raw_compile_s": round(raw_compile_s, 2),
+                    **common,
+                }
+            )
+            report(rows, args.out)
+    print_table(rows)
+
+
+def report(rows: list[dict], out: pathlib.Path | None) -> None:
+    """Print the newest row and rewrite the JSON, so a run cut short keeps its rows."""
+    r = rows[-1]
+    print(
+        f"{r['blocks']} blocks {r['num_envs']:>6} envs: train {r['train_env_steps_per_s']:>10,.0f} env-steps/s "
+        f"{r['updates_per_s']:>8,.0f} updates/s | raw {r['raw_env_steps_per_s']:>10,.0f} | "
+        f"x{r['train_over_raw']:.2f} | compile {r['compile_s']:.1f}s",
+        flush=True,
+    )
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(rows, indent=1) + "\n")
+
+
+def check(args: Args) -> None:
+    for blocks in args.blocks:
+        if not 1 <= blocks <= MAX_BLOCKS:
+            raise ValueError(f"--blocks must be in 1..{MAX_BLOCKS}; got {blocks}")
+    for name in ("num_envs", "batch_size", "updates_per_step", "chunk_steps", "timed_chunks", "raw_steps"):
+        if any(v < 1 for v in np.atleast_1d(getattr(args, name))):
+            raise ValueError(f"--{name.replace('_', '-')} must be positive; got {getattr(args, name)}")
+    if args.arch not in ARCHS:
+        raise ValueError(f"--arch must be one of {', '.join(ARCHS)}; got {args.arch!r}")
+    need = 2 * max(args.num_envs) * STEPS_PER_BLOCK * max(args.blocks)
+    if args.capacity < need:
+        raise ValueError(f"--capacity must hold two episodes per env: >= {need}; got {args.capacity}")
+    if args.out is not None and args.out.is_dir():
+        raise ValueError(f"--out is a directory: {args.out}")
+
+
+def print_table(rows: list[dict]) -> None:
+    print("\n| blocks | envs | train env-steps/s | updates/s | raw env-steps/s | train / raw | compile s |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(
+            f"| {r['blocks']} | {r['num_envs']} | {r['train_env_steps_per_s']:,.0f} | {r['updates_per_s']:,.0f} | "
+            f"{r['raw_env_steps_per_s']:,.0f} | {r['train_over_raw']:.2f} | {r['compile_s']:.1f} |"
+        )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,61 @@
+"""Checkpoints of the learner with orbax-checkpoint's `CheckpointManager`.
+
+A checkpoint holds what training needs to go on: the agent (`SACState`: parameters,
+target critics, optimiser states, alpha, normaliser statistics), the training PRNG
+key and host-side progress as JSON (stage, env-step counters, wall-clock, config).
+The replay buffer and the envs' states are not saved: a resumed stage starts new
+episodes and refills its buffer (at 6 blocks a full buffer is gigabytes, and the
+curriculum starts every stage with a fresh one anyway).
+"""
+
+from __future__ import annotations
+
+import pathlib
+
+import jax
+import orbax.checkpoint as ocp
+
+from stackjax.agent.sac import SACState
+
+
+class Checkpointer:
+    """Saves under `directory`, step = env steps so far; keeps the newest `max_to_keep`."""
+
+    def __init__(self, directory: pathlib.Path, max_to_keep: int = 3):
+        self.directory = pathlib.Path(directory).absolute()
+        options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True)
+        self._manager = ocp.CheckpointManager(self.directory, options=options)
+
+    def latest_step(self) -> int | None:
+        return self._manager.latest_step()
+
+    def save(self, step: int, agent: SACState, key: jax.Array, meta: dict) -> None:
+        state = {"agent": agent, "key": jax.random.key_data(key)}
+        args = ocp.args.Composite(state=ocp.args.StandardSave(state), meta=ocp.args.JsonSave(meta))
+        self._manager.save(step, args=args, force=True)
+        self._manager.wait_until_finished()
+
+    def restore(self, template: SACState, step: int | None = None) -> tuple[SACState, jax.Array, dict]:
+        """(agent, key, meta) of checkpoint `step` (default: the newest), shaped like
+        `template`."""
+        step = self.latest_step() if step is None else step
+        if step is None:
+            raise FileNotFoundError(f"no checkpoint in {self.directory}")
+        abstract = jax.tree.map(
+            ocp.utils.to_shape_dtype_struct, {"agent": template, "key": jax.random.key_data(jax.random.key(0))}
+        )
+        args = ocp.args.Composite(state=ocp.args.StandardRestore(abstract), meta=ocp.args.JsonRestore())
+        restored = self._manager.restore(step, args=args)
+        state = restored["state"]
+        return state["agent"], jax.random.wrap_key_data(state["key"]), restored["meta"]
+
+    def restore_meta(self, step: int | None = None) -> dict:
+        """The JSON progress record of checkpoint `step` (default: the newest)."""
+        step = self.latest_step() if step is None else step
+        if step is None:
+            raise FileNotFoundError(f"no checkpoint in {self.directory}")
+        return self._manager.restore(step, args=ocp.args.Composite(meta=ocp.args.JsonRestore()))["meta"]
+
+    def close(self) -> None:
+        self._manager.wait_until_finished()
+        self._manager.close()

@@ -1,0 +1,38 @@
+"""Curricula over the number of blocks (Li et al., ICRA 2020,
+https://arxiv.org/abs/1912.11032, section IV and SPEC section 6).
+
+A curriculum is a tuple of stages; each stage compiles its own physics with just the
+cubes it needs, while every observation keeps `blocks` padded slots, so the network,
+its normaliser, alpha and the optimiser states carry from stage to stage.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from stackjax.config import EnvConfig, TrainConfig
+
+
+@dataclasses.dataclass(frozen=True)
+class Stage:
+    name: str  # e.g. "tower-3"
+    env: EnvConfig  # what training collects in
+    eval_env: EnvConfig  # what decides when the stage is done
+
+
+def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
+    """sequential: pick-and-place 1 block, 2 blocks, then towers of 2..N;
+    uniform: towers whose episodes draw 1..N active cubes, evaluated on tower N;
+    direct: tower N from scratch."""
+    n = config.blocks
+    env = lambda task, blocks, **kw: EnvConfig(task=task, num_blocks=blocks, max_blocks=n, impl=config.impl, **kw)
+    same = lambda name, cfg: Stage(name, cfg, cfg)
+    if config.curriculum == "direct":
+        return (same(f"tower-{n}", env("tower", n)),)
+    if config.curriculum == "uniform":
+        return (Stage(f"uniform-1..{n}", env("tower", n, min_active_blocks=1), env("tower", n)),)
+    stages = [same("pick_and_place-1", env("pick_and_place", 1))]
+    if n >= 2:
+        stages.append(same("pick_and_place-2", env("pick_and_place", 2)))
+        stages += [same(f"tower-{k}", env("tower", k)) for k in range(2, n + 1)]
+    return tuple(stages)

@@ -1,0 +1,235 @@
+"""Evaluation of a trained policy: success over parallel episodes, on the task it was
+trained on or zero-shot on others (more blocks, multiple towers, pyramids), and an
+offscreen video of one episode.
+
+  python -m stackjax.evaluate --checkpoint checkpoints/tower6 --task tower --blocks 6 --episodes 100 --json
+  python -m stackjax.evaluate --run-dir runs/x --task pyramid --blocks 6 --video pyramid.mp4
+
+The ReNN's weights do not depend on the number of block slots, so a policy trained on
+N blocks reads any other number; an MLP reads at most the slots it was trained with.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering; must precede importing mujoco
+
+import copy
+import dataclasses
+import json
+import pathlib
+import sys
+import time
+import warnings
+from collections.abc import Callable
+
+import jax
+import numpy as np
+
+from stackjax.agent.sac import SAC, SACState
+from stackjax.checkpoint import Checkpointer
+from stackjax.cli import exit_with_error, parse_or_exit
+from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, Task
+from stackjax.env.stack import StackEnv, count_placed
+from stackjax.provenance import device_name, utc_now, versions
+
+VIDEO_FPS = 25  # one frame per 0.04 s control step: real time
+
+
+def make_evaluator(
+    env, sac: SAC, num_episodes: int, deterministic: bool = True, record_video: bool = False
+) -> Callable[[SACState, jax.Array], dict]:
+    """A pure function (agent, key) -> {"success" [E] bool, "blocks_placed" [E]} over
+    one episode in each of `num_episodes` parallel envs; with `record_video` also env 0's
+    joint positions "qpos" [T, nq] (the start, then after steps 1 .. T - 1: step T
+    auto-resets), "goal" [K, 3] and "mask" [K], for rendering. Stochastic evaluation samples the policy without
+    the epsilon-random actions of training."""
+    policy = sac if deterministic else dataclasses.replace(sac, config=_no_epsilon(sac.config))
+
+    def evaluate(agent: SACState, key: jax.Array) -> dict:
+        key_reset, key_act = jax.random.split(key)
+        state = jax.vmap(env.reset)(jax.random.split(key_reset, num_episodes))
+
+        def body(state, key):
+            action = policy.act(agent, state.obs, key, deterministic=deterministic)
+            next_state = jax.vmap(env.step)(state, action)
+            qpos = state.data.qpos[0] if record_video else None
+            return next_state, (next_state.success, count_placed(next_state.final_obs), qpos)
+
+        # Every env has all its cubes active, so every episode ends on the last step.
+        steps = jax.random.split(key_act, env.max_episode_steps)
+        _, (success, placed, qpos) = jax.lax.scan(body, state, steps)
+        result = {"success": success[-1], "blocks_placed": placed[-1]}  # [E], [E]
+        if record_video:
+            result |= {"qpos": qpos, "goal": state.obs.goal[0], "mask": state.obs.mask[0]}
+        return result
+
+    return evaluate
+
+
+def summarize(result: dict) -> dict:
+    """Host-side success rate and mean blocks placed of an evaluator's output."""
+    return {
+        "success_rate": float(np.mean(result["success"])),
+        "mean_blocks_placed": float(np.mean(result["blocks_placed"])),
+    }
+
+
+def _no_epsilon(config: AgentConfig) -> AgentConfig:
+    return dataclasses.replace(config, random_action_prob=0.0)
+
+
+# -- video -----------------------------------------------------------------------------
+
+
+def render_video(env: StackEnv, episode: dict, path: pathlib.Path, height: int = 240, width: int = 320) -> int:
+    """Render an episode recorded by `make_evaluator(..., record_video=True)` offscreen
+    from the scene's front camera into an mp4, each goal drawn as a translucent cube in
+    its block's colour; returns the number of frames."""
+    import imageio.v2 as imageio
+    import mujoco
+
+    model = copy.deepcopy(env.mj_model)
+    for i in range(env.num_blocks):
+        if episode["mask"][i]:
+            model.site_pos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"goal{i}")] = episode["goal"][i]
+    data = mujoco.MjData(model)
+    renderer = mujoco.Renderer(model, height, width)
+    frames = []
+    for q in episode["qpos"]:
+        data.qpos[:] = q
+        mujoco.mj_forward(model, data)
+        renderer.update_scene(data, camera="front")
+        frames.append(renderer.render().copy())
+    renderer.close()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with warnings.catch_warnings():  # imageio-ffmpeg forks ffmpeg; harmless here
+        warnings.filterwarnings("ignore", message="os.fork")
+        imageio.mimwrite(path, frames, fps=VIDEO_FPS, macro_block_size=16)
+    return len(frames)
+
+
+# -- checkpoints -----------------------------------------------------------------------
+
+
+def load_policy(checkpoint: pathlib.Path, num_blocks: int) -> tuple[SAC, SACState, dict]:
+    """(agent, its state, the training config as a dict) from a checkpoint directory:
+    a run's `checkpoints/` (newest step), one step of it, or a run dir. Raises
+    ValueError if there is none or it cannot read `num_blocks`."""
+    directory, step = _checkpoint_location(checkpoint)
+    checkpointer = Checkpointer(directory)
+    try:
+        meta = checkpointer.restore_meta(step)
+        trained = meta["config"]
+        agent_config = AgentConfig(**trained["agent"])
+        slots = trained["blocks"]
+        if num_blocks > slots:
+            if agent_config.arch != "renn":
+                raise ValueError(
+                    f"blocks: an {agent_config.arch} policy trained on {slots} slots reads at most {slots}"
+                )
+            slots = num_blocks
+        sac = SAC(agent_config, slots)
+        agent, _, _ = checkpointer.restore(sac.init(jax.random.key(0)), step)
+    finally:
+        checkpointer.close()
+    return sac, agent, trained
+
+
+def _checkpoint_location(path: pathlib.Path) -> tuple[pathlib.Path, int | None]:
+    path = pathlib.Path(path)
+    if (path / "checkpoints").is_dir():
+        path = path / "checkpoints"
+    if path.name.isdigit() and path.is_dir():
+        return path.parent, int(path.name)
+    if not path.is_dir() or not any(p.name.isdigit() for p in path.iterdir()):
+        raise ValueError(f"checkpoint: no checkpoint in {path}")
+    return path, None
+
+
+# -- CLI -------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class EvalArgs:
+    """Evaluate a trained policy; prints success (and writes a video)."""
+
+    checkpoint: pathlib.Path | None = None
+    """A run's checkpoint directory (newest step) or one step of it."""
+    run_dir: pathlib.Path | None = None
+    """A training run dir: its newest checkpoint (instead of --checkpoint)."""
+    task: Task = "tower"
+    """Goal distribution: pick_and_place, tower, multi_tower or pyramid."""
+    blocks: int = 6
+    """Cubes per episode (1-9), also more than the policy was trained on (ReNN)."""
+    episodes: int = 100
+    """Episodes, run in parallel."""
+    seed: int = 0
+    """Random seed of the episodes."""
+    stochastic: bool = False
+    """Sample the policy instead of taking its mean action."""
+    json: bool = False
+    """Print one JSON object instead of a sentence."""
+    video: pathlib.Path | None = None
+    """Also render one episode offscreen to this mp4 file."""
+    impl: Impl = "jax"
+    """MJX implementation: jax or warp."""
+
+
+def _check(args: EvalArgs) -> None:
+    if (args.checkpoint is None) == (args.run_dir is None):
+        raise ValueError("checkpoint: give exactly one of --checkpoint or --run-dir")
+    if not 1 <= args.blocks <= MAX_BLOCKS:
+        raise ValueError(f"blocks must be in 1..{MAX_BLOCKS}; got {args.blocks}")
+    if args.task not in TASKS:
+        raise ValueError(f"task must be one of {', '.join(TASKS)}; got {args.task!r}")
+    if args.episodes < 1:
+        raise ValueError(f"episodes must be positive; got {args.episodes}")
+    if args.video is not None and args.video.suffix != ".mp4":
+        raise ValueError(f"video must be an .mp4 file; got {args.video}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parse_or_exit(EvalArgs, argv, check=_check)
+    fields = {f.name for f in dataclasses.fields(EvalArgs)}
+    try:
+        env_config = EnvConfig(task=args.task, num_blocks=args.blocks, impl=args.impl)
+        sac, agent, trained = load_policy(args.checkpoint or args.run_dir, args.blocks)
+    except ValueError as error:
+        exit_with_error(str(error), fields)
+    env = StackEnv(dataclasses.replace(env_config, max_blocks=sac.num_slots))
+    key_eval = jax.random.key(args.seed)
+    start = time.perf_counter()
+    video = args.video is not None
+    evaluate = jax.jit(make_evaluator(env, sac, args.episodes, not args.stochastic, record_video=video))
+    output = jax.device_get(evaluate(agent, key_eval))
+    result = summarize(output)
+    record = {
+        "task": args.task,
+        "blocks": args.blocks,
+        "episodes": args.episodes,
+        **result,
+        "trained_blocks": trained["blocks"],
+        "arch": sac.config.arch,
+        "stochastic": args.stochastic,
+        "seed": args.seed,
+        "wall_s": round(time.perf_counter() - start, 2),
+        "device": device_name(),
+        "date": utc_now(),
+        "versions": versions(),
+    }
+    if video:
+        record["video"] = str(args.video)
+        record["video_frames"] = render_video(env, output, args.video)
+    if args.json:
+        print(json.dumps(record))
+    else:
+        print(
+            f"{args.task} {args.blocks} blocks: success {record['success_rate']:.1%} over {args.episodes} episodes, "
+            f"{record['mean_blocks_placed']:.2f} blocks placed on average"
+        )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,74 @@
+"""Learning curves of training runs: evaluation success vs env steps and vs
+wall-clock, one line per run, stage switches marked, drawn to a PNG.
+
+  python -m stackjax.plot runs/sequential-renn-blocks6-seed0 --out curves.png
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+import tyro  # noqa: E402
+
+from stackjax.cli import parse_or_exit  # noqa: E402
+from stackjax.logger import METRICS_FILE, read_metrics  # noqa: E402
+
+
+@dataclasses.dataclass(frozen=True)
+class PlotArgs:
+    """Draw evaluation success of training runs vs env steps and vs wall-clock."""
+
+    run_dirs: tyro.conf.Positional[tuple[pathlib.Path, ...]]
+    """Training run directories (each with a metrics.jsonl)."""
+    out: pathlib.Path = pathlib.Path("curves.png")
+    """PNG file to write."""
+
+
+def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
+    fig, (by_steps, by_time) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    for run_dir in run_dirs:
+        records = read_metrics(run_dir)
+        evals = [r for r in records if r["kind"] == "eval"]
+        steps = [r["env_steps"] for r in evals]
+        minutes = [r["wall_s"] / 60 for r in evals]
+        success = [r["eval/success_rate"] for r in evals]
+        (line,) = by_steps.plot(steps, success, marker=".", label=pathlib.Path(run_dir).name)
+        by_time.plot(minutes, success, marker=".", color=line.get_color())
+        for r in records:
+            if r["kind"] == "stage" and r["stage"] > 0:
+                by_steps.axvline(r["env_steps"], color=line.get_color(), alpha=0.25, lw=1)
+                by_time.axvline(r["wall_s"] / 60, color=line.get_color(), alpha=0.25, lw=1)
+                by_steps.annotate(r["stage_name"], (r["env_steps"], 1.01), fontsize=7, rotation=90, va="bottom")
+    by_steps.set(xlabel="env steps", ylabel="evaluation success", ylim=(0, 1.05))
+    by_time.set(xlabel="wall-clock (minutes)")
+    for ax in (by_steps, by_time):
+        ax.grid(alpha=0.3)
+    by_steps.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def _check(args: PlotArgs) -> None:
+    for run_dir in args.run_dirs:
+        if not (run_dir / METRICS_FILE).is_file():
+            raise ValueError(f"run_dirs: no {METRICS_FILE} in {run_dir}")
+    if args.out.suffix != ".png":
+        raise ValueError(f"out must be a .png file; got {args.out}")
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parse_or_exit(PlotArgs, argv, check=_check)
+    plot_runs(args.run_dirs, args.out)
+    print(args.out)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

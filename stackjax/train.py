@@ -1,0 +1,417 @@
+"""Training: a whole iteration as one XLA program (PureJaxRL-style), wrapped in a
+host loop that only logs, evaluates, checkpoints and switches curriculum stages.
+
+`make_train(config, stage)` returns pure functions: `init(key, agent) -> TrainState`
+and `train_chunk(TrainState) -> (TrainState, metrics)`, a `lax.scan` over iterations
+of (vmapped env step of all envs -> HER buffer insert -> K scanned SAC updates). The
+host loop compiles one chunk per stage ahead of time, with the state donated.
+
+  python -m stackjax.train --blocks 6                 # the paper's sequential curriculum
+  python -m stackjax.train --preset smoke --blocks 2  # a CPU run of a few minutes
+
+SAC: https://arxiv.org/abs/1812.05905; HER: https://arxiv.org/abs/1707.01495; ReNN and
+the curriculum: Li et al., ICRA 2020, https://arxiv.org/abs/1912.11032.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import pathlib
+import signal
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from stackjax.agent.sac import SAC, SACState
+from stackjax.checkpoint import Checkpointer
+from stackjax.cli import exit_with_error, parse_or_exit
+from stackjax.config import BufferConfig, TrainConfig
+from stackjax.curriculum import Stage, make_stages
+from stackjax.env.stack import StackEnv, count_placed
+from stackjax.evaluate import make_evaluator, summarize
+from stackjax.her import BufferState, make_her_buffer
+from stackjax.logger import RunLogger
+from stackjax.provenance import device_name, utc_now, versions
+
+PRESETS: dict[str, TrainConfig] = {
+    "gpu": TrainConfig(preset="gpu"),
+    "cpu": TrainConfig(
+        preset="cpu",
+        num_envs=16,
+        batch_size=256,
+        updates_per_step=1,
+        chunk_steps=25,
+        eval_every=20_000,
+        eval_episodes=32,
+        buffer=BufferConfig(capacity=500_000),
+    ),
+    "smoke": TrainConfig(
+        preset="smoke",
+        blocks=2,
+        num_envs=8,
+        batch_size=64,
+        updates_per_step=1,
+        total_steps=2_400,
+        chunk_steps=25,
+        eval_every=400,
+        eval_episodes=8,
+        advance_threshold=0.0,  # every evaluation advances: the run visits every stage
+        buffer=BufferConfig(capacity=20_000),
+    ),
+}
+# Fields that fix the shapes of what a checkpoint holds: a resume must match them.
+CHECKPOINT_SHAPE_FIELDS = ("blocks", "curriculum")
+AGENT_SHAPE_FIELDS = ("arch", "mp_rounds", "embed_size", "head_size", "mlp_size")
+
+
+@struct.dataclass
+class TrainState:
+    agent: SACState
+    env: Any  # the env's State, batched [E]
+    buffer: BufferState
+    key: jax.Array
+
+
+@dataclasses.dataclass(frozen=True)
+class Trainer:
+    """The pure functions of one curriculum stage and their static sizes."""
+
+    init: Callable[[jax.Array, SACState], TrainState]
+    train_chunk: Callable[[TrainState], tuple[TrainState, dict]]
+    evaluate: Callable[[SACState, jax.Array], dict]
+    env_steps_per_chunk: int
+    updates_per_chunk: int
+
+
+def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None) -> Trainer:
+    """Training functions for `stage`; `env` / `eval_env` override the StackEnvs the
+    stage's configs describe (tests pass a PointReach)."""
+    env = env if env is not None else StackEnv(stage.env)
+    if eval_env is None:
+        eval_env = env if stage.eval_env == stage.env else StackEnv(stage.eval_env)
+    sac = SAC(config.agent, config.blocks)
+    buffer = make_her_buffer(config.buffer, config.num_envs, env.max_episode_steps, env.num_slots)
+    num_envs, batch_size, num_updates = config.num_envs, config.batch_size, config.updates_per_step
+
+    def init(key: jax.Array, agent: SACState) -> TrainState:
+        key_env, key_train = jax.random.split(key)
+        env_state = jax.vmap(env.reset)(jax.random.split(key_env, num_envs))
+        # reset returns final_obs = obs; a donated state needs every leaf in its own buffer
+        env_state = env_state.replace(final_obs=jax.tree.map(jnp.copy, env_state.final_obs))
+        return TrainState(agent=agent, env=env_state, buffer=buffer.init(), key=key_train)
+
+    def learn(agent: SACState, buffer_state: BufferState, key: jax.Array):
+        return sac.update_many(agent, lambda k: buffer.sample(buffer_state, k, batch_size), key, num_updates)
+
+    def iteration(state: TrainState, _):
+        key, key_act, key_learn = jax.random.split(state.key, 3)
+        obs = state.env.obs
+        action = sac.act(state.agent, obs, key_act)  # [E, 4]
+        env_state = jax.vmap(env.step)(state.env, action)
+        buffer_state = buffer.add(state.buffer, obs, action, env_state.final_obs, env_state.truncated)
+        agent = sac.observe(state.agent, obs)
+        # No update until the buffer holds a finished episode.
+        can_learn = buffer.can_sample(buffer_state)
+        skip_metrics = jax.tree.map(jnp.zeros_like, jax.eval_shape(learn, agent, buffer_state, key_learn)[1])
+        agent, learn_metrics = jax.lax.cond(
+            can_learn, learn, lambda a, b, k: (a, skip_metrics), agent, buffer_state, key_learn
+        )
+        ended = env_state.truncated  # [E]
+        episodes = {
+            "episodes": jnp.sum(ended),
+            "successes": jnp.sum(ended & env_state.success),
+            "blocks_placed": jnp.sum(jnp.where(ended, count_placed(env_state.final_obs), 0)),
+            "reward": jnp.mean(env_state.reward),
+        }
+        new_state = TrainState(agent=agent, env=env_state, buffer=buffer_state, key=key)
+        return new_state, (learn_metrics, can_learn, episodes)
+
+    def train_chunk(state: TrainState) -> tuple[TrainState, dict]:
+        state, (learn_metrics, learned, episodes) = jax.lax.scan(iteration, state, None, config.chunk_steps)
+        weight = learned.astype(jnp.float32)  # [chunk]
+        metrics = {name: jnp.sum(v * weight) / jnp.maximum(jnp.sum(weight), 1.0) for name, v in learn_metrics.items()}
+        metrics |= {name: jnp.sum(v) for name, v in episodes.items() if name != "reward"}
+        metrics |= {
+            "reward": jnp.mean(episodes["reward"]),
+            "updates": jnp.sum(learned) * num_updates,
+            "buffer_transitions": buffer.num_transitions(state.buffer),
+        }
+        return state, metrics
+
+    return Trainer(
+        init=init,
+        train_chunk=train_chunk,
+        evaluate=make_evaluator(eval_env, sac, config.eval_episodes),
+        env_steps_per_chunk=config.chunk_steps * num_envs,
+        updates_per_chunk=config.chunk_steps * num_updates,
+    )
+
+
+# -- the host loop -----------------------------------------------------------------------
+
+
+@dataclasses.dataclass
+class Progress:
+    """Host-side counters, saved with every checkpoint (Python ints: no overflow)."""
+
+    stage: int = 0
+    env_steps: int = 0
+    stage_env_steps: int = 0
+    evals: int = 0
+    wall_s: float = 0.0
+    done: bool = False
+    last_success: float | None = None
+    stages: list = dataclasses.field(default_factory=list)  # finished: name, env_steps, wall_s, success
+
+
+def default_run_dir(config: TrainConfig) -> pathlib.Path:
+    return pathlib.Path("runs") / f"{config.curriculum}-{config.agent.arch}-blocks{config.blocks}-seed{config.seed}"
+
+
+def config_to_dict(config: TrainConfig) -> dict:
+    return json.loads(json.dumps(dataclasses.asdict(config), default=str))
+
+
+def check_resumable(config: TrainConfig, trained: dict) -> None:
+    """Raise ValueError if a checkpoint trained with `trained` cannot continue as `config`."""
+    now = config_to_dict(config)
+    for name in CHECKPOINT_SHAPE_FIELDS:
+        if trained[name] != now[name]:
+            raise ValueError(f"resume: the checkpoint has {name}={trained[name]!r}; got {now[name]!r}")
+    for name in AGENT_SHAPE_FIELDS:
+        if trained["agent"][name] != now["agent"][name]:
+            raise ValueError(
+                f"resume: the checkpoint has {name}={trained['agent'][name]!r}; got {now['agent'][name]!r}"
+            )
+
+
+class StopRequest:
+    """SIGINT / SIGTERM set a flag; the loop saves a checkpoint after the running chunk
+    and returns."""
+
+    def __init__(self):
+        self.requested = False
+        self._previous = {}
+
+    def __enter__(self):
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def _handle(self, signum, frame):
+        self.requested = True
+
+    def __exit__(self, *exc):
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+
+
+def train(config: TrainConfig, make_env: Callable[[Stage], tuple[Any, Any]] | None = None) -> dict:
+    """Run (or resume) training as `config` says; returns a summary. `make_env(stage)`
+    may supply (env, eval_env) instead of the stage's StackEnvs."""
+    run = _Run(config, make_env)
+    try:
+        with StopRequest() as stop:
+            while not run.finished:
+                run.train_stage(stop)
+    finally:
+        run.close()
+    return run.summary()
+
+
+class _Run:
+    """The host side of one training run: progress, checkpoints and logs."""
+
+    def __init__(self, config: TrainConfig, make_env):
+        self.config, self.make_env = config, make_env
+        self.run_dir = config.run_dir or default_run_dir(config)
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        self.stages = make_stages(config)
+        self.checkpointer = Checkpointer(self.run_dir / "checkpoints")
+        key_agent, self.key = jax.random.split(jax.random.key(config.seed))
+        self.agent = SAC(config.agent, config.blocks).init(key_agent)
+        self.progress = Progress()
+        if config.resume:
+            self.agent, self.key, meta = self.checkpointer.restore(self.agent)
+            check_resumable(config, meta["config"])
+            self.progress = Progress(**meta["progress"])
+        (self.run_dir / "config.json").write_text(json.dumps(config_to_dict(config), indent=1) + "\n")
+        self.logger = RunLogger(self.run_dir, config.total_steps, self.progress.env_steps, config.progress)
+        self.started = time.perf_counter() - self.progress.wall_s
+        self.stopped = False
+
+    @property
+    def finished(self) -> bool:
+        return self.stopped or self.progress.done or self.progress.env_steps >= self.config.total_steps
+
+    def wall(self) -> float:
+        return time.perf_counter() - self.started
+
+    def train_stage(self, stop: StopRequest) -> None:
+        """Train the current stage until it advances, the budget ends or a stop is
+        requested; the stage's agent carries on to the next."""
+        config, progress = self.config, self.progress
+        stage = self.stages[progress.stage]
+        env, eval_env = self.make_env(stage) if self.make_env else (None, None)
+        trainer = make_train(config, stage, env, eval_env)
+        self.key, key_init, key_eval = jax.random.split(self.key, 3)
+        state = trainer.init(key_init, self.agent)
+        start = time.perf_counter()
+        chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
+        evaluate = jax.jit(trainer.evaluate)
+        compile_s = time.perf_counter() - start
+        self.logger.message(
+            f"stage {progress.stage + 1}/{len(self.stages)} {stage.name}: compiled in {compile_s:.1f} s"
+        )
+        self._log("stage", stage, compile_s=compile_s)
+        since_eval = progress.stage_env_steps % config.eval_every
+        while True:
+            start = time.perf_counter()
+            state, metrics = chunk(state)
+            metrics = jax.device_get(metrics)
+            seconds = time.perf_counter() - start
+            progress.env_steps += trainer.env_steps_per_chunk
+            progress.stage_env_steps += trainer.env_steps_per_chunk
+            since_eval += trainer.env_steps_per_chunk
+            self.agent, self.key = state.agent, state.key
+            record = _train_record(metrics, seconds, trainer)
+            self._log("train", stage, **record)
+            self.logger.progress(progress.env_steps, stage.name, record["env_steps_per_s"], progress.last_success)
+            if stop.requested:
+                self.stopped = True
+                self.save()
+                self.logger.message(f"stopped: checkpoint at {progress.env_steps:,} env steps in {self.run_dir}")
+                return
+            budget_spent = progress.env_steps >= config.total_steps
+            if since_eval >= config.eval_every or budget_spent:
+                since_eval = 0
+                advanced = self._evaluate(stage, evaluate, jax.random.fold_in(key_eval, progress.evals))
+                self.save()
+                if advanced or progress.done:
+                    return
+            if budget_spent:
+                return
+
+    def _evaluate(self, stage: Stage, evaluate, key) -> bool:
+        """Evaluate; on success past the threshold finish the stage (and the run, in
+        the last stage with stop_at_threshold). Returns whether the next stage starts."""
+        progress = self.progress
+        result = summarize(jax.device_get(evaluate(self.agent, key)))
+        progress.evals += 1
+        progress.last_success = result["success_rate"]
+        self._log("eval", stage, **{f"eval/{k}": v for k, v in result.items()})
+        if result["success_rate"] < self.config.advance_threshold:
+            return False
+        last = progress.stage == len(self.stages) - 1
+        if last and not self.config.stop_at_threshold:
+            return False
+        progress.stages.append(
+            {"name": stage.name, "env_steps": progress.env_steps, "wall_s": round(self.wall(), 1),
+             "success": progress.last_success}
+        )  # fmt: skip
+        self.logger.message(
+            f"{stage.name}: success {progress.last_success:.0%} after {progress.stage_env_steps:,} env steps"
+        )
+        if last:
+            progress.done = True
+            return False
+        progress.stage += 1
+        progress.stage_env_steps = 0
+        return True
+
+    def save(self) -> None:
+        """Checkpoint the agent and progress at the current env step (once per step)."""
+        if self.checkpointer.latest_step() == self.progress.env_steps:
+            return
+        self.progress.wall_s = self.wall()
+        meta = {"progress": dataclasses.asdict(self.progress), "config": config_to_dict(self.config), "date": utc_now()}
+        self.checkpointer.save(self.progress.env_steps, self.agent, self.key, meta)
+
+    def _log(self, kind: str, stage: Stage, **fields) -> None:
+        p = self.progress
+        self.logger.log({"kind": kind, "env_steps": p.env_steps, "stage": self.stages.index(stage),
+                         "stage_name": stage.name, "wall_s": self.wall(), **fields})  # fmt: skip
+
+    def close(self) -> None:
+        self.save()
+        self.checkpointer.close()
+        self.logger.close()
+
+    def summary(self) -> dict:
+        p = self.progress
+        return {
+            "run_dir": str(self.run_dir),
+            "env_steps": p.env_steps,
+            "stage": self.stages[p.stage].name,
+            "done": p.done,
+            "stopped": self.stopped,
+            "last_success": p.last_success,
+            "stages": p.stages,
+            "wall_s": round(self.wall(), 1),
+        }
+
+
+def _train_record(metrics: dict, seconds: float, trainer: Trainer) -> dict:
+    """Chunk metrics as logged: rates, per-episode means and the update metrics."""
+    metrics = dict(metrics)
+    episodes = int(metrics.pop("episodes"))
+    successes, placed = int(metrics.pop("successes")), int(metrics.pop("blocks_placed"))
+    return {
+        "env_steps_per_s": trainer.env_steps_per_chunk / seconds,
+        "updates_per_s": float(metrics.pop("updates")) / seconds,
+        "train/episodes": episodes,
+        "train/success_rate": successes / episodes if episodes else None,
+        "train/mean_blocks_placed": placed / episodes if episodes else None,
+        **{f"train/{k}": float(v) for k, v in metrics.items()},
+    }
+
+
+# -- CLI ---------------------------------------------------------------------------------
+
+
+def parse_args(argv: list[str]) -> TrainConfig:
+    """The config from the command line, over the defaults of --preset (or of the
+    device found: gpu if JAX sees one, else cpu)."""
+    preset = _preset_in(argv) or ("gpu" if jax.default_backend() == "gpu" else "cpu")
+    if preset not in PRESETS:
+        exit_with_error(f"preset must be one of {', '.join(PRESETS)}; got {preset!r}", {"preset"})
+    return parse_or_exit(TrainConfig, argv, check=_check, default=PRESETS[preset])
+
+
+def _preset_in(argv: list[str]) -> str | None:
+    for i, arg in enumerate(argv):
+        if arg == "--preset" and i + 1 < len(argv):
+            return argv[i + 1]
+        if arg.startswith("--preset="):
+            return arg.split("=", 1)[1]
+    return None
+
+
+def _check(config: TrainConfig) -> None:
+    if config.resume:
+        directory = (config.run_dir or default_run_dir(config)) / "checkpoints"
+        checkpointer = Checkpointer(directory) if directory.is_dir() else None
+        if checkpointer is None or checkpointer.latest_step() is None:
+            raise ValueError(f"resume: no checkpoint in {directory}")
+        check_resumable(config, checkpointer.restore_meta()["config"])
+
+
+def main(argv: list[str] | None = None) -> None:
+    config = parse_args(sys.argv[1:] if argv is None else argv)
+    print(
+        f"stackjax: {config.curriculum} curriculum to {config.blocks} blocks, {config.agent.arch}, "
+        f"{config.num_envs} envs on {device_name()} ({jax.default_backend()}); versions {versions()}",
+        file=sys.stderr,
+    )
+    summary = train(config)
+    print(json.dumps(summary))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,91 @@
+"""End to end through the command lines, on MJX: a smoke training run, then evaluation
+of its checkpoint (zero-shot on more blocks) with an offscreen video."""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import imageio.v2 as imageio
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+ENV = {**os.environ, "JAX_PLATFORMS": "cpu", "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+
+
+def run(module, *args):
+    return subprocess.run([sys.executable, "-m", module, *args], capture_output=True, text=True, cwd=ROOT, env=ENV)
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    """`--preset smoke` for the pick-and-place stage: 8 envs, 400 env steps."""
+    run_dir = tmp_path_factory.mktemp("smoke") / "run"
+    done = run(
+        "stackjax.train", "--preset", "smoke", "--blocks", "1", "--total-steps", "400", "--run-dir", str(run_dir)
+    )
+    assert done.returncode == 0, done.stderr[-3000:]
+    return run_dir, done
+
+
+def test_smoke_training_run_writes_summary_metrics_and_checkpoint(smoke_run):
+    run_dir, done = smoke_run
+    summary = json.loads(done.stdout.strip().splitlines()[-1])
+    assert summary["env_steps"] == 400 and summary["stage"] == "pick_and_place-1"
+    records = [json.loads(line) for line in (run_dir / "metrics.jsonl").read_text().splitlines()]
+    assert {r["kind"] for r in records} == {"stage", "train", "eval"}
+    assert records[0]["compile_s"] > 0 and 0.0 <= records[-1]["eval/success_rate"] <= 1.0
+    assert list((run_dir / "tensorboard").iterdir())
+    assert (run_dir / "checkpoints" / "400").is_dir()
+    assert "pick_and_place-1" in done.stderr  # the progress bar
+
+
+def test_evaluate_zero_shot_with_video(smoke_run, tmp_path):
+    run_dir, _ = smoke_run
+    video = tmp_path / "tower2.mp4"
+    done = run(
+        "stackjax.evaluate", "--run-dir", str(run_dir), "--task", "tower", "--blocks", "2",
+        "--episodes", "3", "--json", "--video", str(video),
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr[-3000:]
+    result = json.loads(done.stdout)
+    assert {"task", "blocks", "episodes", "success_rate", "mean_blocks_placed"} <= set(result)
+    assert result["blocks"] == 2 and result["trained_blocks"] == 1 and result["episodes"] == 3
+    assert 0.0 <= result["success_rate"] <= 1.0 and 0.0 <= result["mean_blocks_placed"] <= 2.0
+    frames = np.stack([frame for frame in imageio.get_reader(video)])  # list() would ask its len: inf
+    assert len(frames) == result["video_frames"] == 100  # one 2-block episode
+    assert frames.std() > 10 and frames.mean() > 5  # not blank
+    assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).mean() > 0.5  # the gripper moved
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--task", "tower", "--blocks", "2"], "--checkpoint"),  # neither checkpoint nor run dir
+        (["--checkpoint", "/nonexistent", "--blocks", "2"], "--checkpoint"),
+        (["--checkpoint", "/tmp", "--blocks", "0"], "--blocks"),
+        (["--checkpoint", "/tmp", "--episodes", "0"], "--episodes"),
+        (["--checkpoint", "/tmp", "--task", "castle"], "--task"),
+        (["--checkpoint", "/tmp", "--video", "out.gif"], "--video"),
+    ],
+)
+def test_evaluate_refuses_bad_input(args, needle, capsys):
+    from stackjax import evaluate
+
+    with pytest.raises(SystemExit) as exit:
+        evaluate.main(args)
+    err = capsys.readouterr().err.strip()
+    assert exit.value.code == 2 and needle in err and len(err.splitlines()) == 1, err
+
+
+def test_plot_draws_the_learning_curve(smoke_run, tmp_path):
+    run_dir, _ = smoke_run
+    out = tmp_path / "curves.png"
+    done = run("stackjax.plot", str(run_dir), "--out", str(out))
+    assert done.returncode == 0, done.stderr[-2000:]
+    image = imageio.imread(out)
+    assert image.shape[0] > 200 and image.shape[1] > 400 and image.std() > 5
