@@ -13,7 +13,6 @@ auto-reset) under `jax.vmap`. A C MuJoCo env step is `substeps` physics steps th
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 import pathlib
 import sys
@@ -27,7 +26,7 @@ from mujoco import rollout
 from stackjax.cli import parse_or_exit
 from stackjax.config import IMPLS, MAX_BLOCKS, EnvConfig
 from stackjax.env.stack import ACTION_SIZE, StackEnv, require_impl
-from stackjax.provenance import device_name, utc_now, versions
+from stackjax.provenance import device_name, utc_now, versions, write_rows
 
 
 @dataclasses.dataclass(frozen=True)
@@ -158,9 +157,7 @@ def main(argv: list[str] | None = None) -> None:
 def report(rows: list[dict], out: pathlib.Path | None) -> None:
     """Print the newest row and rewrite the JSON, so a run cut short keeps its rows."""
     print(_format(rows[-1]), flush=True)
-    if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(rows, indent=1) + "\n")
+    write_rows(rows, out)
 
 
 def check(args: Args) -> None:

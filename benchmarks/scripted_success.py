@@ -17,7 +17,7 @@ import subprocess
 import sys
 
 from stackjax.cli import parse_or_exit
-from stackjax.provenance import utc_now
+from stackjax.provenance import utc_now, write_rows
 
 DEFAULT_CASES = (
     "pick_and_place:1",
@@ -82,9 +82,7 @@ def main(argv: list[str] | None = None) -> None:
             f"| {row['task']} | {row['blocks']} | {row['episodes']} | {row['success_rate']:.1%} | "
             f"{row['mean_blocks_placed']:.2f} | {row['device']} |"
         )
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(json.dumps(rows, indent=1) + "\n")
+    write_rows(rows, args.out)
 
 
 def check(args: Args) -> None:

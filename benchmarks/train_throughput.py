@@ -10,7 +10,6 @@ and the compile time of a stage. Prints a table and writes a JSON list of rows.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import pathlib
 import sys
@@ -25,7 +24,7 @@ from stackjax.cli import parse_or_exit
 from stackjax.config import ARCHS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, EnvConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.stack import StackEnv
-from stackjax.provenance import device_name, utc_now, versions
+from stackjax.provenance import device_name, utc_now, versions, write_rows
 from stackjax.train import make_train
 
 
@@ -132,9 +131,7 @@ def report(rows: list[dict], out: pathlib.Path | None) -> None:
         f"x{r['train_over_raw']:.2f} | compile {r['compile_s']:.1f}s",
         flush=True,
     )
-    if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(rows, indent=1) + "\n")
+    write_rows(rows, out)
 
 
 def check(args: Args) -> None:

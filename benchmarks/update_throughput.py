@@ -12,7 +12,6 @@ alone; add `buffer_sample` at the same batch size for the cost of one training u
 from __future__ import annotations
 
 import dataclasses
-import json
 import pathlib
 import sys
 import time
@@ -26,7 +25,7 @@ from stackjax.cli import parse_or_exit
 from stackjax.config import ARCHS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig
 from stackjax.env.stack import ACTION_SIZE, Observation
 from stackjax.her import BufferState, bytes_per_transition, make_her_buffer
-from stackjax.provenance import device_name, utc_now, versions
+from stackjax.provenance import device_name, utc_now, versions, write_rows
 
 
 @dataclasses.dataclass(frozen=True)
@@ -189,9 +188,7 @@ def report(rows: list[dict], out: pathlib.Path | None) -> None:
         f"{r['transitions_per_s']:>14,.0f} transitions/s  compile {r['compile_s']:.1f}s",
         flush=True,
     )
-    if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(rows, indent=1) + "\n")
+    write_rows(rows, out)
 
 
 def check(args: Args) -> None:

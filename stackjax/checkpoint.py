@@ -6,6 +6,11 @@ key and host-side progress as JSON (stage, env-step counters, wall-clock, config
 The replay buffer and the envs' states are not saved: a resumed stage starts new
 episodes and refills its buffer (at 6 blocks a full buffer is gigabytes, and the
 curriculum starts every stage with a fresh one anyway).
+
+Crash safety comes from orbax: a checkpoint is written to a temporary directory and
+renamed when complete, so a process killed mid-save leaves no half-written step
+(leftovers are cleaned up on the next start). A step that still fails to restore
+(truncated or corrupted files, non-finite parameters) is skipped for the one before.
 """
 
 from __future__ import annotations
@@ -15,7 +20,7 @@ import pathlib
 import jax
 import orbax.checkpoint as ocp
 
-from stackjax.agent.sac import SACState
+from stackjax.agent.sac import SACState, params_finite
 
 
 class Checkpointer:
@@ -23,7 +28,7 @@ class Checkpointer:
 
     def __init__(self, directory: pathlib.Path, max_to_keep: int = 3):
         self.directory = pathlib.Path(directory).absolute()
-        options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True)
+        options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True, cleanup_tmp_directories=True)
         self._manager = ocp.CheckpointManager(self.directory, options=options)
 
     def latest_step(self) -> int | None:
@@ -48,6 +53,33 @@ class Checkpointer:
         restored = self._manager.restore(step, args=args)
         state = restored["state"]
         return state["agent"], jax.random.wrap_key_data(state["key"]), restored["meta"]
+
+    def restore_newest_readable(self, template: SACState) -> tuple[SACState, jax.Array, dict, list[str]]:
+        """(agent, key, meta, problems) of the newest checkpoint that restores with
+        finite parameters; `problems` names each newer step skipped and why. Raises
+        ValueError naming the directory if none does."""
+        problems = []
+        for step in sorted(self._manager.all_steps(), reverse=True):
+            try:
+                agent, key, meta = self.restore(template, step)
+            except Exception as error:  # whatever makes a step unreadable, fall back to the previous one
+                problems.append(f"step {step} unreadable ({type(error).__name__})")
+                continue
+            if not bool(params_finite(agent)):
+                problems.append(f"step {step} has non-finite parameters")
+                continue
+            return agent, key, meta, problems
+        found = "; ".join(problems) if problems else "no checkpoint"
+        raise ValueError(f"resume: no readable checkpoint in {self.directory} ({found})")
+
+    def newest_readable_meta(self) -> dict:
+        """The progress record of the newest step whose metadata reads; ValueError if none."""
+        for step in sorted(self._manager.all_steps(), reverse=True):
+            try:
+                return self.restore_meta(step)
+            except Exception:  # an unreadable step: try the previous one
+                continue
+        raise ValueError(f"resume: no readable checkpoint in {self.directory}")
 
     def restore_meta(self, step: int | None = None) -> dict:
         """The JSON progress record of checkpoint `step` (default: the newest)."""

@@ -54,15 +54,17 @@ class Transition:
 class HERBuffer:
     """The buffer's pure functions and its static sizes.
 
-    `add(state, obs, action, next_obs, truncated)` takes a step of all E envs: obs [E]
-    (what each action was taken in), action [E, 4], next_obs [E] (the observation after
-    the action, before any auto-reset) and truncated [E] bool. `sample(state, key,
+    `add(state, obs, action, next_obs, truncated, valid=None)` takes a step of all E
+    envs: obs [E] (what each action was taken in), action [E, 4], next_obs [E] (the
+    observation after the action, before any auto-reset), truncated [E] bool and
+    optionally valid [E] bool: an invalid env's transition is dropped together with the
+    unfinished episode it belongs to. `sample(state, key,
     batch_size)` needs `batch_size` static under jit and at least one complete episode
     (`can_sample`).
     """
 
     init: Callable[[], BufferState]
-    add: Callable[[BufferState, Observation, jax.Array, Observation, jax.Array], BufferState]
+    add: Callable[..., BufferState]
     sample: Callable[[BufferState, jax.Array, int], Transition]
     can_sample: Callable[[BufferState], jax.Array]
     num_transitions: Callable[[BufferState], jax.Array]
@@ -125,25 +127,37 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
         )
 
     def add(
-        state: BufferState, obs: Observation, action: jax.Array, next_obs: Observation, truncated: jax.Array
+        state: BufferState,
+        obs: Observation,
+        action: jax.Array,
+        next_obs: Observation,
+        truncated: jax.Array,
+        valid: jax.Array | None = None,
     ) -> BufferState:
         row, step = state.row, state.step  # [E], [E]
+        valid = jnp.ones_like(row, bool) if valid is None else jnp.asarray(valid, bool)  # [E]
         # An episode longer than T would write out of bounds: end its row at T instead.
-        done = jnp.asarray(truncated, bool) | (step + 1 >= t_max)  # [E]
+        done = valid & (jnp.asarray(truncated, bool) | (step + 1 >= t_max))  # [E]
+        # Invalid transitions (a physics blow-up) write nothing: their row index points
+        # past the buffer and mode="drop" discards the scatter.
+        write_row = jnp.where(valid, row, num_rows)  # [E]
+        put = lambda array, index, value: array.at[index].set(value, mode="drop")
         # Every env writes a distinct row, so these scatters never collide. next_obs goes
         # to t+1 on every step: the next add overwrites it with the same observation
         # unless the episode ended, and this avoids a select over the whole buffer.
-        robot = state.robot.at[row, step].set(obs.robot).at[row, step + 1].set(next_obs.robot)
-        blocks = state.blocks.at[row, step].set(obs.blocks).at[row, step + 1].set(next_obs.blocks)
-        new_action = state.action.at[row, step].set(action)
-        goal = state.goal.at[row].set(obs.goal)  # constant within an episode
-        mask = state.mask.at[row].set(obs.mask)
+        robot = put(put(state.robot, (write_row, step), obs.robot), (write_row, step + 1), next_obs.robot)
+        blocks = put(put(state.blocks, (write_row, step), obs.blocks), (write_row, step + 1), next_obs.blocks)
+        new_action = put(state.action, (write_row, step), action)
+        goal = put(state.goal, write_row, obs.goal)  # constant within an episode
+        mask = put(state.mask, write_row, obs.mask)
         ring_start = (row // rows_per_env) * rows_per_env  # [E]
         next_row = jnp.where(done, ring_start + (row - ring_start + 1) % rows_per_env, row)  # [E]
         # Completed rows get their length; the row an env moves on to is being
         # overwritten from now on, so it leaves the sampleable set (rows_per_env >= 2
         # makes next_row != row for finished envs, and unfinished rows are already 0).
         length = state.length.at[row].set(jnp.where(done, step + 1, 0)).at[next_row].set(0)
+        # An invalid env drops the episode it was writing: it starts over in the same row
+        # (whose length is still 0, so nothing of it was ever sampleable).
         return BufferState(
             robot=robot,
             blocks=blocks,
@@ -152,7 +166,7 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
             mask=mask,
             length=length,
             row=next_row,
-            step=jnp.where(done, 0, step + 1),
+            step=jnp.where(done | ~valid, 0, step + 1),
         )
 
     def sample(state: BufferState, key: jax.Array, batch_size: int) -> Transition:

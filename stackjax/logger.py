@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import math
 import pathlib
+import sys
 
 import tqdm
 from tensorboardX import SummaryWriter
@@ -14,10 +15,19 @@ METRICS_FILE = "metrics.jsonl"
 
 
 class RunLogger:
-    def __init__(self, run_dir: pathlib.Path, total_steps: int, initial_steps: int = 0, progress: bool = True):
+    def __init__(
+        self,
+        run_dir: pathlib.Path,
+        total_steps: int,
+        initial_steps: int = 0,
+        progress: bool = True,
+        resumed: bool = False,
+    ):
         self.path = run_dir / METRICS_FILE
         self._file = self.path.open("a")
-        self._writer = SummaryWriter(str(run_dir / "tensorboard"))
+        # A resumed run hides TensorBoard events logged after its checkpoint.
+        purge = initial_steps + 1 if resumed else None
+        self._writer = SummaryWriter(str(run_dir / "tensorboard"), purge_step=purge)
         self._bar = tqdm.tqdm(
             total=total_steps,
             initial=initial_steps,
@@ -42,7 +52,8 @@ class RunLogger:
         self._bar.set_postfix_str(f"{stage} | {env_steps_per_s:,.0f} steps/s | success {latest}")
 
     def message(self, text: str) -> None:
-        self._bar.write(text)
+        """A line on stderr above the progress bar (stdout stays for results)."""
+        self._bar.write(text, file=sys.stderr)
 
     def close(self) -> None:
         self._bar.close()
@@ -54,3 +65,22 @@ def read_metrics(run_dir: pathlib.Path) -> list[dict]:
     """The records of a run's metrics.jsonl, oldest first."""
     path = pathlib.Path(run_dir) / METRICS_FILE
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def truncate_metrics(run_dir: pathlib.Path, env_steps: int) -> None:
+    """Drop the records logged after `env_steps` (work lost to a crash, redone after
+    resuming from the checkpoint at that step)."""
+    path = pathlib.Path(run_dir) / METRICS_FILE
+    if not path.exists():
+        return
+    kept = [line for line in path.read_text().splitlines() if line.strip() and _step_of(line) <= env_steps]
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text("".join(line + "\n" for line in kept))
+    tmp.replace(path)  # atomic: a crash here leaves the old or the new file
+
+
+def _step_of(line: str) -> int:
+    try:
+        return json.loads(line)["env_steps"]
+    except (json.JSONDecodeError, KeyError):
+        return 1 << 62  # a line cut short by a crash: drop it

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import datetime
 import importlib.metadata
+import json
+import pathlib
 
 import jax
 
@@ -27,3 +29,11 @@ def device_name() -> str:
 
 def utc_now() -> str:
     return datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
+
+
+def write_rows(rows: list[dict], out: pathlib.Path | None) -> None:
+    """Rewrite the JSON list of result rows (after every row, so a run cut short keeps
+    what it measured)."""
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(rows, indent=1) + "\n")

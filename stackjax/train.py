@@ -28,7 +28,7 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
-from stackjax.agent.sac import SAC, SACState
+from stackjax.agent.sac import SAC, SACState, params_finite
 from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit
 from stackjax.config import BufferConfig, TrainConfig
@@ -36,7 +36,7 @@ from stackjax.curriculum import Stage, make_stages
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.evaluate import make_evaluator, summarize
 from stackjax.her import BufferState, make_her_buffer
-from stackjax.logger import RunLogger
+from stackjax.logger import RunLogger, truncate_metrics
 from stackjax.provenance import device_name, utc_now, versions
 
 PRESETS: dict[str, TrainConfig] = {
@@ -114,7 +114,9 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None) -> Tr
         obs = state.env.obs
         action = sac.act(state.agent, obs, key_act)  # [E, 4]
         env_state = jax.vmap(env.step)(state.env, action)
-        buffer_state = buffer.add(state.buffer, obs, action, env_state.final_obs, env_state.truncated)
+        # Transitions of envs whose physics blew up never enter the buffer.
+        valid = ~env_state.blown_up  # [E]
+        buffer_state = buffer.add(state.buffer, obs, action, env_state.final_obs, env_state.truncated, valid)
         agent = sac.observe(state.agent, obs)
         # No update until the buffer holds a finished episode.
         can_learn = buffer.can_sample(buffer_state)
@@ -122,8 +124,9 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None) -> Tr
         agent, learn_metrics = jax.lax.cond(
             can_learn, learn, lambda a, b, k: (a, skip_metrics), agent, buffer_state, key_learn
         )
-        ended = env_state.truncated  # [E]
+        ended = env_state.truncated & valid  # [E]
         episodes = {
+            "blown_up": jnp.sum(env_state.blown_up),
             "episodes": jnp.sum(ended),
             "successes": jnp.sum(ended & env_state.success),
             "blocks_placed": jnp.sum(jnp.where(ended, count_placed(env_state.final_obs), 0)),
@@ -135,7 +138,10 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None) -> Tr
     def train_chunk(state: TrainState) -> tuple[TrainState, dict]:
         state, (learn_metrics, learned, episodes) = jax.lax.scan(iteration, state, None, config.chunk_steps)
         weight = learned.astype(jnp.float32)  # [chunk]
+        skipped = learn_metrics.pop("skipped_updates")  # [chunk] non-finite updates skipped
         metrics = {name: jnp.sum(v * weight) / jnp.maximum(jnp.sum(weight), 1.0) for name, v in learn_metrics.items()}
+        metrics["skipped_updates"] = jnp.sum(skipped * weight)
+        metrics["params_finite"] = params_finite(state.agent)
         metrics |= {name: jnp.sum(v) for name, v in episodes.items() if name != "reward"}
         metrics |= {
             "reward": jnp.mean(episodes["reward"]),
@@ -191,6 +197,10 @@ def check_resumable(config: TrainConfig, trained: dict) -> None:
             )
 
 
+class TrainingDiverged(RuntimeError):
+    """Losses or parameters went non-finite; the run stopped without saving."""
+
+
 class StopRequest:
     """SIGINT / SIGTERM set a flag; the loop saves a checkpoint after the running chunk
     and returns."""
@@ -237,14 +247,23 @@ class _Run:
         key_agent, self.key = jax.random.split(jax.random.key(config.seed))
         self.agent = SAC(config.agent, config.blocks).init(key_agent)
         self.progress = Progress()
+        problems = []
         if config.resume:
-            self.agent, self.key, meta = self.checkpointer.restore(self.agent)
+            self.agent, self.key, meta, problems = self.checkpointer.restore_newest_readable(self.agent)
             check_resumable(config, meta["config"])
             self.progress = Progress(**meta["progress"])
+            # What was logged after the checkpoint is redone: drop it so steps never go back.
+            truncate_metrics(self.run_dir, self.progress.env_steps)
         (self.run_dir / "config.json").write_text(json.dumps(config_to_dict(config), indent=1) + "\n")
-        self.logger = RunLogger(self.run_dir, config.total_steps, self.progress.env_steps, config.progress)
+        self.logger = RunLogger(
+            self.run_dir, config.total_steps, self.progress.env_steps, config.progress, resumed=config.resume
+        )
+        for problem in problems:
+            self.logger.message(f"checkpoint {problem}: skipped")
+        if config.resume:
+            self.logger.message(f"resumed from step {self.progress.env_steps:,} in {self.checkpointer.directory}")
         self.started = time.perf_counter() - self.progress.wall_s
-        self.stopped = False
+        self.stopped = self.diverged = False
 
     @property
     def finished(self) -> bool:
@@ -261,7 +280,7 @@ class _Run:
         env, eval_env = self.make_env(stage) if self.make_env else (None, None)
         trainer = make_train(config, stage, env, eval_env)
         self.key, key_init, key_eval = jax.random.split(self.key, 3)
-        state = trainer.init(key_init, self.agent)
+        state = jax.jit(trainer.init)(key_init, self.agent)
         start = time.perf_counter()
         chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
         evaluate = jax.jit(trainer.evaluate)
@@ -276,6 +295,7 @@ class _Run:
             state, metrics = chunk(state)
             metrics = jax.device_get(metrics)
             seconds = time.perf_counter() - start
+            self._check_health(metrics)
             progress.env_steps += trainer.env_steps_per_chunk
             progress.stage_env_steps += trainer.env_steps_per_chunk
             since_eval += trainer.env_steps_per_chunk
@@ -297,6 +317,25 @@ class _Run:
                     return
             if budget_spent:
                 return
+
+    def _check_health(self, metrics: dict) -> None:
+        """Stop on non-finite parameters, or when every update of a chunk was skipped
+        for a non-finite loss; the last checkpoint stays the last good one."""
+        updates, skipped = int(metrics["updates"]), int(metrics["skipped_updates"])
+        problem = None
+        if not metrics["params_finite"]:
+            problem = "non-finite parameters"
+        elif updates and skipped == updates:
+            problem = f"all {updates} updates of the chunk had non-finite losses, gradients or parameters"
+        if problem:
+            self.diverged = True
+            latest = self.checkpointer.latest_step()
+            kept = (
+                f"the last good checkpoint is step {latest} in {self.checkpointer.directory}"
+                if latest
+                else "no checkpoint was written"
+            )
+            raise TrainingDiverged(f"training diverged after {self.progress.env_steps:,} env steps: {problem}; {kept}")
 
     def _evaluate(self, stage: Stage, evaluate, key) -> bool:
         """Evaluate; on success past the threshold finish the stage (and the run, in
@@ -339,7 +378,8 @@ class _Run:
                          "stage_name": stage.name, "wall_s": self.wall(), **fields})  # fmt: skip
 
     def close(self) -> None:
-        self.save()
+        if not self.diverged:
+            self.save()
         self.checkpointer.close()
         self.logger.close()
 
@@ -360,15 +400,20 @@ class _Run:
 def _train_record(metrics: dict, seconds: float, trainer: Trainer) -> dict:
     """Chunk metrics as logged: rates, per-episode means and the update metrics."""
     metrics = dict(metrics)
+    metrics["params_finite"] = float(metrics["params_finite"])
     episodes = int(metrics.pop("episodes"))
     successes, placed = int(metrics.pop("successes")), int(metrics.pop("blocks_placed"))
+    updates = int(metrics.pop("updates"))
+    counts = {"blown_up", "skipped_updates", "params_finite", "reward", "buffer_transitions"}
     return {
         "env_steps_per_s": trainer.env_steps_per_chunk / seconds,
-        "updates_per_s": float(metrics.pop("updates")) / seconds,
+        "updates_per_s": updates / seconds,
+        "train/updates": updates,
         "train/episodes": episodes,
         "train/success_rate": successes / episodes if episodes else None,
         "train/mean_blocks_placed": placed / episodes if episodes else None,
-        **{f"train/{k}": float(v) for k, v in metrics.items()},
+        # a chunk without updates (the buffer still filling) has no update metrics
+        **{f"train/{k}": float(v) if updates or k in counts else None for k, v in metrics.items()},
     }
 
 
@@ -399,7 +444,7 @@ def _check(config: TrainConfig) -> None:
         checkpointer = Checkpointer(directory) if directory.is_dir() else None
         if checkpointer is None or checkpointer.latest_step() is None:
             raise ValueError(f"resume: no checkpoint in {directory}")
-        check_resumable(config, checkpointer.restore_meta()["config"])
+        check_resumable(config, checkpointer.newest_readable_meta()["config"])
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -409,7 +454,13 @@ def main(argv: list[str] | None = None) -> None:
         f"{config.num_envs} envs on {device_name()} ({jax.default_backend()}); versions {versions()}",
         file=sys.stderr,
     )
-    summary = train(config)
+    try:
+        summary = train(config)
+    except TrainingDiverged as error:
+        print(f"error: {error}", file=sys.stderr)
+        raise SystemExit(1) from None
+    except ValueError as error:  # e.g. every checkpoint of the run dir unreadable
+        exit_with_error(str(error), {"resume"})
     print(json.dumps(summary))
 
 

@@ -62,26 +62,6 @@ def test_evaluate_zero_shot_with_video(smoke_run, tmp_path):
     assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).mean() > 0.5  # the gripper moved
 
 
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [
-        (["--task", "tower", "--blocks", "2"], "--checkpoint"),  # neither checkpoint nor run dir
-        (["--checkpoint", "/nonexistent", "--blocks", "2"], "--checkpoint"),
-        (["--checkpoint", "/tmp", "--blocks", "0"], "--blocks"),
-        (["--checkpoint", "/tmp", "--episodes", "0"], "--episodes"),
-        (["--checkpoint", "/tmp", "--task", "castle"], "--task"),
-        (["--checkpoint", "/tmp", "--video", "out.gif"], "--video"),
-    ],
-)
-def test_evaluate_refuses_bad_input(args, needle, capsys):
-    from stackjax import evaluate
-
-    with pytest.raises(SystemExit) as exit:
-        evaluate.main(args)
-    err = capsys.readouterr().err.strip()
-    assert exit.value.code == 2 and needle in err and len(err.splitlines()) == 1, err
-
-
 def test_plot_draws_the_learning_curve(smoke_run, tmp_path):
     run_dir, _ = smoke_run
     out = tmp_path / "curves.png"

@@ -15,6 +15,8 @@ from stackjax.her import Transition
 from tests.test_networks import random_obs
 
 B, K = 64, 3
+# One small ReNN keeps compiles short; the networks' own tests use the paper's sizes.
+SMALL = dict(mp_rounds=1, embed_size=32, head_size=32, mlp_size=64)
 
 
 def test_tanh_gaussian_log_prob_is_the_change_of_variables_density():
@@ -42,25 +44,25 @@ def batch(key) -> Transition:
 @pytest.mark.parametrize("arch", ["renn", "mlp"])
 def test_exploration(arch):
     obs = random_obs(jax.random.key(1), K, 2, 4000)
-    greedy = SAC(AgentConfig(arch=arch, random_action_prob=0.0), K)
+    greedy = SAC(AgentConfig(arch=arch, random_action_prob=0.0, **SMALL), K)
     state = greedy.init(jax.random.key(0))
     deterministic = greedy.act(state, obs, jax.random.key(2), deterministic=True)
     mean, _ = greedy.networks.actor.apply(state.actor_params, greedy.normalize(state, obs))
     np.testing.assert_allclose(deterministic, jnp.tanh(mean), atol=1e-6)
     # every explored action is in range; with p = 1 they are uniform on [-1, 1]
-    uniform = SAC(AgentConfig(arch=arch, random_action_prob=1.0), K).act(state, obs, jax.random.key(3))
+    uniform = SAC(AgentConfig(arch=arch, random_action_prob=1.0, **SMALL), K).act(state, obs, jax.random.key(3))
     assert np.all(np.abs(uniform) <= 1)
     np.testing.assert_allclose(uniform.mean(), 0.0, atol=0.02)
     np.testing.assert_allclose(uniform.var(), 1 / 3, atol=0.02)
     # with p = 0.1, a tenth of the actions are replaced
     sampled = greedy.act(state, obs, jax.random.key(4))
-    mixed = SAC(AgentConfig(arch=arch, random_action_prob=0.1), K).act(state, obs, jax.random.key(4))
+    mixed = SAC(AgentConfig(arch=arch, random_action_prob=0.1, **SMALL), K).act(state, obs, jax.random.key(4))
     replaced = np.any(np.asarray(mixed) != np.asarray(sampled), axis=-1).mean()
     assert 0.08 < replaced < 0.12
 
 
 def test_update_moves_targets_by_tau_and_is_finite():
-    sac = SAC(AgentConfig(tau=0.05), K)
+    sac = SAC(AgentConfig(tau=0.05, **SMALL), K)
     state = sac.init(jax.random.key(0))
     new, metrics = jax.jit(sac.update)(state, batch(jax.random.key(1)), jax.random.key(2))
     expected = jax.tree.map(lambda t, o: 0.95 * t + 0.05 * o, state.target_critic_params, new.critic_params)
@@ -73,16 +75,16 @@ def test_update_moves_targets_by_tau_and_is_finite():
 
 @pytest.mark.parametrize("target_entropy, direction", [(10.0, 1), (-100.0, -1)])
 def test_temperature_follows_the_entropy_target(target_entropy, direction):
-    sac = SAC(AgentConfig(target_entropy=target_entropy, alpha_learning_rate=1e-2), K)
+    sac = SAC(AgentConfig(target_entropy=target_entropy, alpha_learning_rate=1e-2, **SMALL), K)
     state = sac.init(jax.random.key(0))
     new, _ = jax.jit(sac.update)(state, batch(jax.random.key(1)), jax.random.key(2))
     assert np.sign(float(new.log_alpha - state.log_alpha)) == direction
 
 
 def test_critic_regresses_onto_rewards_without_discount():
-    sac = SAC(AgentConfig(discount=0.0, learning_rate=1e-3), K)
+    sac = SAC(AgentConfig(discount=0.0, learning_rate=3e-3, **SMALL), K)
     state = sac.init(jax.random.key(0))
     data = batch(jax.random.key(1))
     state, first = sac.update_many(state, lambda key: data, jax.random.key(2), 1)
-    state, last = jax.jit(lambda s: sac.update_many(s, lambda key: data, jax.random.key(3), 300))(state)
+    state, last = jax.jit(lambda s: sac.update_many(s, lambda key: data, jax.random.key(3), 150))(state)
     assert float(last["critic_loss"]) < 0.1 * float(first["critic_loss"])

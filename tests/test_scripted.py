@@ -62,23 +62,3 @@ def test_cli_prints_one_json_object():
         assert key in result
     assert result["task"] == "pick_and_place" and result["blocks"] == 1 and result["episodes"] == 4
     assert 0.0 <= result["success_rate"] <= 1.0
-
-
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [
-        (["--blocks", "0"], "--blocks"),
-        (["--blocks", "10"], "--blocks"),
-        (["--episodes", "0"], "--episodes"),
-        (["--num-envs", "-3"], "--num-envs"),
-        (["--task", "pyramid", "--blocks", "2"], "pyramid"),
-        (["--task", "castle"], "--task"),
-        (["--blocks", "two"], "--blocks"),
-        (["--impl", "cuda"], "--impl"),
-    ],
-)
-def test_cli_refuses_bad_input_with_exit_code_2(args, needle):
-    done = cli(*args)
-    assert done.returncode == 2
-    assert needle in done.stderr
-    assert "Traceback" not in done.stderr

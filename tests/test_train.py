@@ -1,6 +1,7 @@
 """The training loop: one compiled chunk without host callbacks or retracing, learning
 PointReach from sparse rewards through SAC + HER, curriculum stages carrying the
-agent, checkpoints, resume and SIGTERM, and the train CLI's bad-input exits."""
+agent, checkpoints, resume and SIGTERM, and the train CLI's help. Bad input to every
+CLI is tested in test_reliability."""
 
 from __future__ import annotations
 
@@ -23,6 +24,7 @@ from stackjax.config import AgentConfig, BufferConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.reach import PointReach
 from stackjax.logger import read_metrics
+from tests.helpers.reach_train import CHUNK_STEPS, NUM_ENVS, tiny_config
 
 SLOTS = 2
 
@@ -52,7 +54,7 @@ def reach_envs(stage):
 
 
 def test_chunk_is_one_program_without_host_callbacks_or_retracing(tmp_path):
-    config = reach_config(tmp_path, num_envs=4, batch_size=16, chunk_steps=60, buffer=BufferConfig(capacity=2000))
+    config = tiny_config(tmp_path / "run", 10**6, chunk_steps=60)
     stage = make_stages(config)[0]
     trainer = train_lib.make_train(config, stage, *reach_envs(stage))
     agent = train_lib.SAC(config.agent, SLOTS).init(jax.random.key(0))
@@ -70,9 +72,9 @@ def test_chunk_is_one_program_without_host_callbacks_or_retracing(tmp_path):
         previous = state
         state, metrics = chunk(state)
         assert previous.buffer.blocks.is_deleted()  # donated: updated in place
-    # 4 envs x 50 steps finish an episode inside the first 60-step chunk: updates ran
+    # every env finishes a 50-step episode inside each 60-step chunk, and updates ran
     assert int(metrics["updates"]) == 60 * config.updates_per_step
-    assert int(metrics["episodes"]) == 4 and np.isfinite(float(metrics["critic_loss"]))
+    assert int(metrics["episodes"]) == NUM_ENVS and np.isfinite(float(metrics["critic_loss"]))
 
 
 def test_training_learns_point_reach(tmp_path):
@@ -94,43 +96,47 @@ def test_training_learns_point_reach(tmp_path):
 
 
 def test_sequential_stages_carry_the_agent(tmp_path):
-    config = reach_config(
-        tmp_path, curriculum="sequential", advance_threshold=0.0, total_steps=10**6, eval_every=32 * 50 * 2
-    )
+    stage_steps = 8 * NUM_ENVS * CHUNK_STEPS  # updates start in chunk 5, once an episode has ended
+    config = tiny_config(
+        tmp_path / "run", 10**6, curriculum="sequential", advance_threshold=0.0, eval_every=stage_steps,
+        stop_at_threshold=True,
+    )  # fmt: skip
     summary = train_lib.train(config, make_env=reach_envs)
     names = [s.name for s in make_stages(config)]
     assert names == ["pick_and_place-1", "pick_and_place-2", "tower-2"]
     assert [s["name"] for s in summary["stages"]] == names and summary["done"]
     train = [r for r in read_metrics(tmp_path / "run") if r["kind"] == "train"]
-    by_stage = [[r for r in train if r["stage"] == i] for i in range(3)]
-    # the temperature moves away from 1 in stage 1 and continues from there, not from 1
-    end_of_first, start_of_second = by_stage[0][-1]["train/alpha"], by_stage[1][0]["train/alpha"]
-    assert abs(end_of_first - 1.0) > 0.01
-    assert abs(start_of_second - end_of_first) < abs(start_of_second - 1.0)
+    assert [r["env_steps"] for r in train][-1] == 3 * stage_steps
+    alphas = [[r["train/alpha"] for r in train if r["stage"] == i and r["train/alpha"] is not None] for i in range(3)]
+    # chunks without updates report none; the temperature moves in stage 1 and stage 2
+    # continues from there, not from its initial 1
+    assert all(len(a) == 4 for a in alphas)
+    assert abs(alphas[0][-1] - 1.0) > 0.01
+    assert abs(alphas[1][0] - alphas[0][-1]) < abs(alphas[1][0] - 1.0)
 
 
 def test_resume_continues_from_the_checkpoint(tmp_path):
-    first = train_lib.train(reach_config(tmp_path, total_steps=32 * 50 * 3, advance_threshold=1.0), make_env=reach_envs)
-    assert not first["done"] and first["env_steps"] == 32 * 50 * 3
+    chunk = NUM_ENVS * CHUNK_STEPS
+    first = train_lib.train(tiny_config(tmp_path / "run", 8 * chunk), make_env=reach_envs)
+    assert not first["done"] and first["env_steps"] == 8 * chunk
     checkpointer = Checkpointer(tmp_path / "run" / "checkpoints")
     assert checkpointer.latest_step() == first["env_steps"]
-    saved, _, meta = checkpointer.restore(train_lib.SAC(AgentConfig(tau=0.01), SLOTS).init(jax.random.key(5)))
+    saved, _, meta = checkpointer.restore(train_lib.SAC(AgentConfig(mp_rounds=1), SLOTS).init(jax.random.key(5)))
     checkpointer.close()
     assert meta["progress"]["env_steps"] == first["env_steps"]
 
-    resumed = reach_config(tmp_path, total_steps=32 * 50 * 5, advance_threshold=1.0, resume=True)
-    second = train_lib.train(resumed, make_env=reach_envs)
-    assert second["env_steps"] == 32 * 50 * 5
-    records = read_metrics(tmp_path / "run")
-    steps = [r["env_steps"] for r in records if r["kind"] == "train"]
-    assert steps == sorted(steps) and len(set(steps)) == len(steps) == 5  # never backwards, nothing repeated
-    alphas = [r["train/alpha"] for r in records if r["kind"] == "train"]
-    # the resumed run starts from the saved temperature, not from its initial value
-    np.testing.assert_allclose(alphas[3], float(np.exp(saved.log_alpha)), rtol=0.05)
+    second = train_lib.train(tiny_config(tmp_path / "run", 14 * chunk, resume=True), make_env=reach_envs)
+    assert second["env_steps"] == 14 * chunk
+    train = [r for r in read_metrics(tmp_path / "run") if r["kind"] == "train"]
+    assert [r["env_steps"] for r in train] == list(range(chunk, 14 * chunk + 1, chunk))  # never back, no repeats
+    # the resumed run's first update starts from the saved temperature, not from 1
+    resumed_alpha = next(r["train/alpha"] for r in train[8:] if r["train/alpha"] is not None)
+    np.testing.assert_allclose(resumed_alpha, float(np.exp(saved.log_alpha)), rtol=0.01)
+    assert abs(float(np.exp(saved.log_alpha)) - 1.0) > 0.01
 
 
 def test_sigterm_saves_and_returns(tmp_path):
-    config = reach_config(tmp_path, total_steps=10**7, advance_threshold=1.0, eval_every=10**6)
+    config = tiny_config(tmp_path / "run", 10**7, eval_every=10**6)
     metrics = tmp_path / "run" / "metrics.jsonl"
 
     def kill_after_first_chunk():
@@ -149,53 +155,6 @@ def test_sigterm_saves_and_returns(tmp_path):
     assert checkpointer.latest_step() == summary["env_steps"]
     checkpointer.close()
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # handler restored
-
-
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [
-        (["--blocks", "0"], "--blocks"),
-        (["--blocks", "10"], "--blocks"),
-        (["--num-envs", "0"], "--num-envs"),
-        (["--batch-size", "-5"], "--batch-size"),
-        (["--updates-per-step", "0"], "--updates-per-step"),
-        (["--total-steps", "0"], "--total-steps"),
-        (["--eval-episodes", "0"], "--eval-episodes"),
-        (["--arch", "cnn"], "--arch"),
-        (["--curriculum", "random"], "--curriculum"),
-        (["--mp-rounds", "0"], "--mp-rounds"),
-        (["--advance-threshold", "1.5"], "--advance-threshold"),
-        (["--preset", "tpu"], "--preset"),
-        (["--capacity", "100"], "--capacity"),
-        (["--num-envs", "many"], "--num-envs"),
-        (["--resume"], "--resume"),
-    ],
-)
-def test_train_cli_refuses_bad_input(args, needle, tmp_path, capsys):
-    with pytest.raises(SystemExit) as exit:
-        train_lib.main([*args, "--run-dir", str(tmp_path / "run")])
-    assert exit.value.code == 2
-    err = capsys.readouterr().err.strip()
-    assert err.startswith("error:") and needle in err and len(err.splitlines()) == 1, err
-    assert not (tmp_path / "run").exists()  # nothing written
-
-
-def test_train_cli_refuses_a_run_dir_that_is_a_file(tmp_path, capsys):
-    path = tmp_path / "file"
-    path.write_text("keep me")
-    with pytest.raises(SystemExit) as exit:
-        train_lib.main(["--run-dir", str(path)])
-    assert exit.value.code == 2 and "--run-dir" in capsys.readouterr().err
-    assert path.read_text() == "keep me"
-
-
-def test_resume_refuses_a_checkpoint_of_another_architecture(tmp_path, capsys):
-    train_lib.train(reach_config(tmp_path, total_steps=32 * 50, advance_threshold=1.0), make_env=reach_envs)
-    args = ["--preset", "cpu", "--blocks", str(SLOTS), "--curriculum", "direct", "--arch", "mlp"]
-    with pytest.raises(SystemExit) as exit:
-        train_lib.main([*args, "--resume", "--run-dir", str(tmp_path / "run")])
-    err = capsys.readouterr().err
-    assert exit.value.code == 2 and "--resume" in err and "arch" in err
 
 
 def test_help_documents_every_flag(capsys):

@@ -58,6 +58,11 @@ class SAC:
         return optax.adam(self.config.alpha_learning_rate)
 
     def init(self, key: jax.Array) -> SACState:
+        """Fresh parameters, targets, optimiser states, alpha and normaliser (one
+        compiled program rather than hundreds of eager ops)."""
+        return jax.jit(self._init)(key)
+
+    def _init(self, key: jax.Array) -> SACState:
         key_actor, key_critic = jax.random.split(key)
         k = self.num_slots
         obs = Observation(
@@ -144,18 +149,33 @@ class SAC:
             critic_opt_state=critic_opt_state,
             alpha_opt_state=alpha_opt_state,
         )
+        # A non-finite loss, gradient or new parameter skips the whole update rather
+        # than poison the agent; the skip is counted.
+        finite = _all_finite((critic_grads, actor_grads, alpha_grad, critic_metrics, actor_metrics))
+        finite &= params_finite(new_state)
+        new_state = jax.tree.map(lambda new, old: jnp.where(finite, new, old), new_state, state)
         metrics = {**critic_metrics, **actor_metrics, **alpha_metrics, "alpha": alpha}
-        return new_state, metrics
+        return new_state, metrics | {"skipped_updates": (~finite).astype(jnp.float32)}
 
     def update_many(
         self, state: SACState, sample: Callable[[jax.Array], Transition], key: jax.Array, num_updates: int
     ) -> tuple[SACState, dict]:
         """`num_updates` scanned updates, each on a fresh batch `sample(key)`; metrics
-        are the mean over the updates."""
+        are the mean over the updates, `skipped_updates` their count."""
 
         def body(state, key):
             key_sample, key_update = jax.random.split(key)
             return self.update(state, sample(key_sample), key_update)
 
         state, metrics = jax.lax.scan(body, state, jax.random.split(key, num_updates))
-        return state, jax.tree.map(jnp.mean, metrics)
+        skipped = jnp.sum(metrics.pop("skipped_updates"))
+        return state, jax.tree.map(jnp.mean, metrics) | {"skipped_updates": skipped}
+
+
+def _all_finite(tree) -> jax.Array:
+    return jnp.all(jnp.stack([jnp.all(jnp.isfinite(x)) for x in jax.tree.leaves(tree)]))
+
+
+def params_finite(state: SACState) -> jax.Array:
+    """Whether every network parameter and alpha is finite []."""
+    return _all_finite((state.actor_params, state.critic_params, state.target_critic_params, state.log_alpha))

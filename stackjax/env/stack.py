@@ -31,6 +31,10 @@ BLOCK_FEATURES = 15  # xyz, xyz - grip, euler xyz, (velocity - grip velocity) x 
 GOAL_FEATURES = 3
 ACTION_SIZE = 4  # dx, dy, dz of the gripper target (x 0.05 m), finger opening
 ACTION_SCALE = 0.05
+# An active cube beyond these bounds has been thrown out of the workspace (m); parked
+# inactive cubes sit at x >= 1 m and are not checked.
+WORKSPACE_XY_LIMIT = 1.0
+WORKSPACE_Z_LIMITS = (-0.5, 2.0)
 
 
 @struct.dataclass
@@ -55,14 +59,18 @@ class Observation:
 class State:
     """One environment's state. `obs` is what the agent acts on next (after an
     auto-reset: the new episode's first observation); `final_obs`, `reward`,
-    `success` and `truncated` describe the transition that `step` just made."""
+    `success` and `truncated` describe the transition that `step` just made. A step
+    whose physics went non-finite or threw a cube out of the workspace sets `blown_up`:
+    the env is reset at once and the transition must not be learned from (its
+    `final_obs` is the observation before the step, so every field stays finite)."""
 
     data: mjx.Data
     obs: Observation
     final_obs: Observation
     reward: jax.Array  # [] float32, compute_reward(final_obs)
     success: jax.Array  # [] bool, every active block placed in final_obs
-    truncated: jax.Array  # [] bool, the transition ended its episode
+    truncated: jax.Array  # [] bool, the transition ended its episode by time
+    blown_up: jax.Array  # [] bool, the transition's physics failed; the env was reset
     step_count: jax.Array  # [] int32, steps taken in the current episode
     key: jax.Array  # typed PRNG key for goals and resets
 
@@ -125,6 +133,7 @@ class StackEnv:
             reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
             success=is_success(obs.block_pos, obs.goal, obs.mask),
             truncated=jnp.array(False),
+            blown_up=jnp.array(False),
             step_count=jnp.array(0, jnp.int32),
             key=key,
         )
@@ -143,11 +152,14 @@ class StackEnv:
         data = state.data.replace(ctrl=self.apply_action(state.data.ctrl, action))
         data = jax.lax.fori_loop(0, self.config.physics.substeps, lambda _, d: mjx.step(self.mjx_model, d), data)
         obs = self._observe(data, state.obs.goal, state.obs.mask)
+        blown_up = _physics_failed(data, obs)
+        obs = jax.tree.map(lambda before, after: jnp.where(blown_up, before, after), state.obs, obs)
         step_count = state.step_count + 1
         truncated = step_count >= STEPS_PER_BLOCK * jnp.sum(state.obs.mask)
+        ended = truncated | blown_up
         key, key_reset = jax.random.split(state.key)
         fresh = self.reset(key_reset)
-        keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(truncated, a, b), new, old)
+        keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(ended, a, b), new, old)
         return State(
             data=keep(fresh.data, data),
             obs=keep(fresh.obs, obs),
@@ -155,7 +167,8 @@ class StackEnv:
             reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
             success=is_success(obs.block_pos, obs.goal, obs.mask),
             truncated=truncated,
-            step_count=jnp.where(truncated, 0, step_count),
+            blown_up=blown_up,
+            step_count=jnp.where(ended, 0, step_count),
             key=key,
         )
 
@@ -193,6 +206,15 @@ class StackEnv:
         blocks = jnp.zeros((k, BLOCK_FEATURES)).at[:n].set(blocks)
         blocks = jnp.where(mask[:, None], blocks, 0.0)
         return Observation(robot=robot, blocks=blocks, goal=goal, mask=mask)
+
+
+def _physics_failed(data, obs: Observation) -> jax.Array:
+    """Non-finite state, or an active cube out of the workspace []."""
+    finite = jnp.all(jnp.isfinite(data.qpos)) & jnp.all(jnp.isfinite(data.qvel))
+    pos = obs.block_pos  # [K, 3]
+    outside = (jnp.abs(pos[:, 0]) > WORKSPACE_XY_LIMIT) | (jnp.abs(pos[:, 1]) > WORKSPACE_XY_LIMIT)
+    outside |= (pos[:, 2] < WORKSPACE_Z_LIMITS[0]) | (pos[:, 2] > WORKSPACE_Z_LIMITS[1])
+    return ~finite | jnp.any(obs.mask & outside)
 
 
 def require_impl(impl: str) -> None:
