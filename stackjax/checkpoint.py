@@ -24,11 +24,14 @@ from stackjax.agent.sac import SACState, params_finite
 
 
 class Checkpointer:
-    """Saves under `directory`, step = env steps so far; keeps the newest `max_to_keep`."""
+    """Saves under `directory`, step = env steps so far; keeps the newest `max_to_keep`.
+    `writer`: this process trains (and may clean up after a crashed save)."""
 
-    def __init__(self, directory: pathlib.Path, max_to_keep: int = 3):
+    def __init__(self, directory: pathlib.Path, max_to_keep: int = 3, writer: bool = False):
         self.directory = pathlib.Path(directory).absolute()
-        options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True, cleanup_tmp_directories=True)
+        # Only the training process cleans up a crashed save's leftovers: a reader
+        # (evaluate, a test) must not delete the temporary directory of a save in flight.
+        options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True, cleanup_tmp_directories=writer)
         self._manager = ocp.CheckpointManager(self.directory, options=options)
 
     def latest_step(self) -> int | None:

@@ -243,7 +243,7 @@ class _Run:
         self.run_dir = config.run_dir or default_run_dir(config)
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.stages = make_stages(config)
-        self.checkpointer = Checkpointer(self.run_dir / "checkpoints")
+        self.checkpointer = Checkpointer(self.run_dir / "checkpoints", writer=True)
         key_agent, self.key = jax.random.split(jax.random.key(config.seed))
         self.agent = SAC(config.agent, config.blocks).init(key_agent)
         self.progress = Progress()

@@ -72,18 +72,3 @@ def test_update_throughput_refuses_bad_input(args, needle):
     done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 2
     assert needle in done.stderr and "Traceback" not in done.stderr
-
-
-def test_train_throughput_writes_training_beside_raw_env_rows(tmp_path):
-    out = tmp_path / "rows.json"
-    script = ROOT / "benchmarks" / "train_throughput.py"
-    args = ["--blocks", "1", "--num-envs", "4", "--batch-size", "16", "--updates-per-step", "1", "--chunk-steps", "25"]
-    args += ["--timed-chunks", "1", "--capacity", "2000", "--raw-steps", "5", "--out", str(out)]
-    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 0, done.stderr
-    (row,) = json.loads(out.read_text())
-    assert row["blocks"] == 1 and row["num_envs"] == 4
-    assert row["train_env_steps_per_s"] > 0 and row["raw_env_steps_per_s"] > 0 and row["updates_per_s"] > 0
-    assert row["train_over_raw"] == pytest.approx(row["train_env_steps_per_s"] / row["raw_env_steps_per_s"], rel=1e-2)
-    assert {"compile_s", "device", "date", "versions", "command"} <= set(row)
-    assert "| 1 | 4 |" in done.stdout

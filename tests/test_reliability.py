@@ -53,14 +53,11 @@ def train_records(run_dir):
 
 
 def latest_step(run_dir):
+    """The newest complete checkpoint step, read from the directory names alone (orbax
+    renames a step to its number once complete), so polling never touches a save."""
     directory = run_dir / "checkpoints"
-    if not directory.is_dir():
-        return None
-    checkpointer = Checkpointer(directory)
-    try:
-        return checkpointer.latest_step()
-    finally:
-        checkpointer.close()
+    steps = [int(p.name) for p in directory.iterdir() if p.name.isdigit()] if directory.is_dir() else []
+    return max(steps, default=None)
 
 
 def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
@@ -68,12 +65,13 @@ def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
     rng = random.Random(0)
     kills, latest = 0, None
     while kills < 10:
-        before = len(train_records(run_dir))
+        previous = latest_step(run_dir) or 0
         process = launch(run_dir, total)
         deadline = time.time() + 240
-        while len(train_records(run_dir)) <= before and process.poll() is None and time.time() < deadline:
-            time.sleep(0.05)  # until this process trains (past imports and compile)
-        time.sleep(rng.uniform(0.0, 1.5))  # then at a random moment: in a chunk, an eval or a save
+        # until this process has trained and saved once (past imports and compiles) ...
+        while (latest_step(run_dir) or 0) <= previous and process.poll() is None and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(rng.uniform(0.0, 1.0))  # ... then at a random moment: in a chunk, an eval or a save
         if process.poll() is not None:
             break  # it finished first
         process.send_signal(signal.SIGKILL)

@@ -10,7 +10,7 @@ import pytest
 
 from stackjax.config import EnvConfig
 from stackjax.env.stack import StackEnv
-from stackjax.scripted import ScriptedArgs, make_rollout, run
+from stackjax.scripted import ScriptedArgs, run
 
 
 @pytest.mark.parametrize(
@@ -25,7 +25,8 @@ def test_expert_success_on_cpu(task, blocks, episodes, threshold):
 
 
 def test_random_policy_does_not_succeed_where_the_expert_does():
-    """The success measure is not trivially satisfied: a random policy fails tower 2."""
+    """The success measure is not trivially satisfied: a random policy fails tower 2,
+    which the expert builds (test_expert_success_on_cpu[tower-2...])."""
     env = StackEnv(EnvConfig(task="tower", num_blocks=2))
     num_envs = 16
     reset = jax.vmap(env.reset)
@@ -44,8 +45,6 @@ def test_random_policy_does_not_succeed_where_the_expert_does():
         return success[-1]
 
     assert float(random_rollout(jax.random.key(0)).mean()) <= 0.1
-    expert_success, _ = make_rollout(env, num_envs)(jax.random.key(0))
-    assert float(expert_success.mean()) >= 0.9
 
 
 def cli(*args):
