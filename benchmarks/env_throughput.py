@@ -19,6 +19,7 @@ import sys
 import time
 
 import jax
+import jax.numpy as jnp
 import mujoco
 import numpy as np
 from mujoco import rollout
@@ -55,29 +56,40 @@ class Args:
     """Write the JSON rows here."""
 
 
-def measure_mjx(env: StackEnv, num_envs: int, steps: int, seed: int) -> tuple[float, float]:
-    """(env steps per second, compile seconds) of `steps` vmapped random-action steps,
-    reset included, timed once after ahead-of-time compilation."""
+def measure_mjx(env: StackEnv, num_envs: int, steps: int, seed: int) -> tuple[float, float, list | None]:
+    """(env steps per second, compile seconds, warp's peak pool use or None) of `steps`
+    vmapped random-action steps, reset included, timed once after ahead-of-time
+    compilation (and, for warp, a first run that builds its kernels, counted as compile
+    time). The pool use is [contacts in use, the fullest world's constraint rows], each
+    a fraction of its pool."""
+    warp = env.config.impl == "warp"
 
     def run(key):
         key_reset, key_act = jax.random.split(key)
         state = jax.vmap(env.reset)(jax.random.split(key_reset, num_envs))
 
-        def body(state, key):
+        def body(carry, key):
+            state, peak = carry
             action = jax.random.uniform(key, (num_envs, ACTION_SIZE), minval=-1.0, maxval=1.0)
             state = jax.vmap(env.step)(state, action)
-            return state, state.reward.mean()
+            peak = jnp.maximum(peak, env.pool_use(state.data)) if warp else peak
+            return (state, peak), state.reward.mean()
 
-        state, rewards = jax.lax.scan(body, state, jax.random.split(key_act, steps))
-        return rewards.sum() + state.obs.robot.sum()
+        (state, peak), rewards = jax.lax.scan(body, (state, jnp.zeros(2)), jax.random.split(key_act, steps))
+        return rewards.sum() + state.obs.robot.sum(), peak
 
     key = jax.random.key(seed)
     start = time.perf_counter()
     compiled = jax.jit(run).lower(key).compile()
     compile_s = time.perf_counter() - start
+    if warp:  # warp builds its CUDA kernels at their first launch, not at compile time
+        start = time.perf_counter()
+        jax.block_until_ready(compiled(jax.random.fold_in(key, 1)))
+        compile_s += time.perf_counter() - start
     start = time.perf_counter()
-    compiled(key).block_until_ready()
-    return num_envs * steps / (time.perf_counter() - start), compile_s
+    _, peak = jax.block_until_ready(compiled(key))
+    rate = num_envs * steps / (time.perf_counter() - start)
+    return rate, compile_s, [round(float(p), 3) for p in peak] if warp else None
 
 
 def measure_cpu(env: StackEnv, num_envs: int, steps: int, seed: int, threads: int) -> float:
@@ -119,9 +131,9 @@ def main(argv: list[str] | None = None) -> None:
     rows = []
     for blocks in args.blocks:
         for impl in args.impls:
-            env = StackEnv(EnvConfig(task=args.task, num_blocks=blocks, impl=impl))
             for num_envs in args.num_envs:
-                rate, compile_s = measure_mjx(env, num_envs, args.steps, args.seed)
+                env = StackEnv(EnvConfig(task=args.task, num_blocks=blocks, impl=impl), num_worlds=num_envs)
+                rate, compile_s, pool_use = measure_mjx(env, num_envs, args.steps, args.seed)
                 rows.append(
                     {
                         "backend": f"mjx-{impl}",
@@ -131,6 +143,7 @@ def main(argv: list[str] | None = None) -> None:
                         "num_envs": num_envs,
                         "env_steps_per_s": round(rate, 1),
                         "compile_s": round(compile_s, 2),
+                        "pool_use": pool_use,
                         **common,
                     }
                 )

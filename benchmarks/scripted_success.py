@@ -17,6 +17,7 @@ import subprocess
 import sys
 
 from stackjax.cli import parse_or_exit
+from stackjax.config import IMPLS
 from stackjax.provenance import utc_now, write_rows
 
 DEFAULT_CASES = (
@@ -49,13 +50,15 @@ class Args:
     """Random seed of every case."""
     workers: int = 4
     """Cases run at the same time."""
+    impl: str = "jax"
+    """MJX implementation: jax or warp."""
     out: pathlib.Path | None = None
     """Write the gathered JSON here."""
 
 
-def run_case(case: str, episodes: int, seed: int) -> dict:
+def run_case(case: str, episodes: int, seed: int, impl: str) -> dict:
     task, blocks = case.split(":")
-    command = [sys.executable, "-m", "stackjax.scripted", "--task", task, "--blocks", blocks]
+    command = [sys.executable, "-m", "stackjax.scripted", "--task", task, "--blocks", blocks, "--impl", impl]
     command += ["--episodes", str(episodes), "--num-envs", str(episodes), "--seed", str(seed), "--json"]
     env = {**os.environ, "XLA_PYTHON_CLIENT_PREALLOCATE": "false"}  # share the GPU
     done = subprocess.run(command, capture_output=True, text=True, env=env)
@@ -69,7 +72,7 @@ def run_case(case: str, episodes: int, seed: int) -> dict:
 def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
     with concurrent.futures.ThreadPoolExecutor(args.workers) as pool:
-        rows = list(pool.map(lambda c: run_case(c, args.episodes, args.seed), args.cases))
+        rows = list(pool.map(lambda c: run_case(c, args.episodes, args.seed, args.impl), args.cases))
     stamp = utc_now()
     print("| task | blocks | episodes | success | blocks placed | device |")
     print("|---|---|---|---|---|---|")
@@ -90,6 +93,8 @@ def check(args: Args) -> None:
         task, _, blocks = case.partition(":")
         if not blocks.isdigit():
             raise ValueError(f"--cases takes TASK:BLOCKS pairs such as tower:6; got {case!r}")
+    if args.impl not in IMPLS:
+        raise ValueError(f"--impl must be one of {', '.join(IMPLS)}; got {args.impl!r}")
     if args.episodes < 1 or args.workers < 1:
         raise ValueError("--episodes and --workers must be positive")
 

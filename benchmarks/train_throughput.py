@@ -18,12 +18,14 @@ import time
 import jax
 import numpy as np
 from env_throughput import measure_mjx  # same directory: the raw env figure, measured the same way
+from jax.sharding import Mesh
 
+from stackjax import parallel
 from stackjax.agent.sac import SAC
 from stackjax.cli import parse_or_exit
-from stackjax.config import ARCHS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, EnvConfig, TrainConfig
+from stackjax.config import ARCHS, IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, EnvConfig, TrainConfig
 from stackjax.curriculum import make_stages
-from stackjax.env.stack import StackEnv
+from stackjax.env.stack import StackEnv, require_impl
 from stackjax.provenance import device_name, utc_now, versions, write_rows
 from stackjax.train import make_train
 
@@ -42,6 +44,8 @@ class Args:
     """SGD updates per vectorised env step."""
     arch: str = "renn"
     """Agent architecture (renn, mlp)."""
+    impl: str = "jax"
+    """MJX implementation (jax, warp)."""
     chunk_steps: int = 100
     """Vectorised env steps per compiled chunk."""
     timed_chunks: int = 3
@@ -56,11 +60,16 @@ class Args:
     """Write the JSON rows here."""
 
 
-def measure_training(config: TrainConfig, timed_chunks: int) -> dict:
+def measure_training(config: TrainConfig, timed_chunks: int, mesh: Mesh | None = None) -> dict:
+    """Env steps and updates per second of the first stage's chunk (on `mesh`, data
+    parallel, if given), timed after the buffer holds a finished episode."""
     stage = make_stages(config)[0]
-    trainer = make_train(config, stage)
+    trainer = make_train(config, stage, mesh=mesh)
     agent = SAC(config.agent, config.blocks).init(jax.random.key(config.seed))
-    state = trainer.init(jax.random.key(config.seed + 1), agent)
+    key = jax.random.key(config.seed + 1)
+    if mesh is not None:
+        agent, key = jax.device_put((agent, key), parallel.replicated(mesh))
+    state = jax.jit(trainer.init)(key, agent)
     start = time.perf_counter()
     chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
     compile_s = time.perf_counter() - start
@@ -96,17 +105,20 @@ def main(argv: list[str] | None = None) -> None:
                 updates_per_step=args.updates_per_step,
                 chunk_steps=args.chunk_steps,
                 seed=args.seed,
+                impl=args.impl,
                 progress=False,
                 agent=AgentConfig(arch=args.arch),
                 buffer=BufferConfig(capacity=args.capacity),
             )
             trained = measure_training(config, args.timed_chunks)
-            raw, raw_compile_s = measure_mjx(StackEnv(EnvConfig("tower", blocks)), num_envs, args.raw_steps, args.seed)
+            raw_env = StackEnv(EnvConfig("tower", blocks, impl=args.impl), num_worlds=num_envs)
+            raw, raw_compile_s, _ = measure_mjx(raw_env, num_envs, args.raw_steps, args.seed)
             rows.append(
                 {
                     "blocks": blocks,
                     "num_envs": num_envs,
                     "arch": args.arch,
+                    "impl": args.impl,
                     "batch_size": args.batch_size,
                     "updates_per_step": args.updates_per_step,
                     "train_env_steps_per_s": round(trained["env_steps_per_s"], 1),
@@ -141,6 +153,9 @@ def check(args: Args) -> None:
     for name in ("num_envs", "batch_size", "updates_per_step", "chunk_steps", "timed_chunks", "raw_steps"):
         if any(v < 1 for v in np.atleast_1d(getattr(args, name))):
             raise ValueError(f"--{name.replace('_', '-')} must be positive; got {getattr(args, name)}")
+    if args.impl not in IMPLS:
+        raise ValueError(f"--impl must be one of {', '.join(IMPLS)}; got {args.impl!r}")
+    require_impl(args.impl)
     if args.arch not in ARCHS:
         raise ValueError(f"--arch must be one of {', '.join(ARCHS)}; got {args.arch!r}")
     need = 2 * max(args.num_envs) * STEPS_PER_BLOCK * max(args.blocks)

@@ -216,11 +216,17 @@ class TrainConfig:
     """Vectorised env steps per compiled training chunk; the host logs between chunks."""
     seed: int = 0
     """Random seed."""
+    devices: int | None = None
+    """Devices to split the envs and each batch over, data-parallel (None: every
+    visible device); num_envs and batch_size must be multiples of it."""
     run_dir: pathlib.Path | None = None
     """Where checkpoints, metrics.jsonl and TensorBoard logs go
     (None: runs/<curriculum>-<arch>-blocks<N>-seed<S>)."""
     resume: bool = False
     """Continue from the latest checkpoint in --run-dir."""
+    max_minutes: float | None = None
+    """Stop this process after this many minutes of wall-clock, saving a checkpoint after
+    the running chunk (a time-boxed or preemptible segment); continue with --resume."""
     eval_every: int = 2_000_000
     """Env steps between evaluations (and checkpoints)."""
     eval_episodes: int = 100
@@ -250,6 +256,10 @@ class TrainConfig:
             raise ValueError(f"impl must be one of {', '.join(IMPLS)}; got {self.impl!r}")
         _positive(self, "num_envs", "batch_size", "updates_per_step", "total_steps", "chunk_steps")
         _positive(self, "eval_every", "eval_episodes")
+        if self.max_minutes is not None:
+            _positive(self, "max_minutes")
+        if self.devices is not None:
+            _positive(self, "devices")
         if not 0.0 <= self.advance_threshold <= 1.0:
             raise ValueError(f"advance_threshold must be in [0, 1]; got {self.advance_threshold!r}")
         if self.run_dir is not None and self.run_dir.is_file():

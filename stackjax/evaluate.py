@@ -11,13 +11,10 @@ N blocks reads any other number; an MLP reads at most the slots it was trained w
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering; must precede importing mujoco
-
 import copy
 import dataclasses
 import json
+import os
 import pathlib
 import sys
 import time
@@ -81,6 +78,21 @@ def _no_epsilon(config: AgentConfig) -> AgentConfig:
 
 
 # -- video -----------------------------------------------------------------------------
+
+
+def check_renderer(env: StackEnv) -> None:
+    """Raise ValueError unless MuJoCo can render offscreen here (MUJOCO_GL picks the
+    backend before mujoco is imported: egl with an NVIDIA driver, osmesa on a CPU)."""
+    import mujoco
+
+    try:
+        mujoco.Renderer(env.mj_model, 16, 16).close()
+    except Exception as error:  # GLFW, EGL and OSMesa each fail in their own way
+        backend = os.environ.get("MUJOCO_GL", "unset")
+        raise ValueError(
+            f"video: MuJoCo cannot render offscreen with MUJOCO_GL={backend} ({type(error).__name__}: {error}); "
+            "set MUJOCO_GL=egl (GPU) or MUJOCO_GL=osmesa (CPU)"
+        ) from None
 
 
 def render_video(env: StackEnv, episode: dict, path: pathlib.Path, height: int = 240, width: int = 320) -> int:
@@ -198,7 +210,12 @@ def main(argv: list[str] | None = None) -> None:
         sac, agent, trained = load_policy(args.checkpoint or args.run_dir, args.blocks)
     except ValueError as error:
         exit_with_error(str(error), fields)
-    env = StackEnv(dataclasses.replace(env_config, max_blocks=sac.num_slots))
+    env = StackEnv(dataclasses.replace(env_config, max_blocks=sac.num_slots), num_worlds=args.episodes)
+    if args.video is not None:
+        try:
+            check_renderer(env)
+        except ValueError as error:
+            exit_with_error(str(error), fields)
     key_eval = jax.random.key(args.seed)
     start = time.perf_counter()
     video = args.video is not None

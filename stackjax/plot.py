@@ -1,11 +1,13 @@
 """Learning curves of training runs: evaluation success vs env steps and vs
-wall-clock, one line per run, stage switches marked, drawn to a PNG.
+wall-clock, one line per run, stage switches marked, drawn to a PNG; the points go to
+a CSV of the same name beside it.
 
   python -m stackjax.plot runs/sequential-renn-blocks6-seed0 --out curves.png
 """
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import pathlib
 import sys
@@ -30,11 +32,20 @@ class PlotArgs:
     """PNG file to write."""
 
 
+CSV_FIELDS = ("run", "stage", "stage_name", "env_steps", "wall_s", "success_rate", "mean_blocks_placed")
+
+
 def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
     fig, (by_steps, by_time) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+    rows = []
     for run_dir in run_dirs:
         records = read_metrics(run_dir)
         evals = [r for r in records if r["kind"] == "eval"]
+        rows += [
+            {"run": pathlib.Path(run_dir).name, "success_rate": r["eval/success_rate"],
+             "mean_blocks_placed": r["eval/mean_blocks_placed"], **{k: r[k] for k in CSV_FIELDS[1:5]}}
+            for r in evals
+        ]  # fmt: skip
         steps = [r["env_steps"] for r in evals]
         minutes = [r["wall_s"] / 60 for r in evals]
         success = [r["eval/success_rate"] for r in evals]
@@ -54,6 +65,10 @@ def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=120)
     plt.close(fig)
+    with out.with_suffix(".csv").open("w", newline="") as file:
+        writer = csv.DictWriter(file, CSV_FIELDS)
+        writer.writeheader()
+        writer.writerows(rows)
 
 
 def _check(args: PlotArgs) -> None:

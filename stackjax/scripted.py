@@ -182,7 +182,7 @@ class ScriptedArgs:
 
 
 def run(args: ScriptedArgs) -> dict:
-    env = StackEnv(EnvConfig(task=args.task, num_blocks=args.blocks, impl=args.impl))
+    env = StackEnv(EnvConfig(task=args.task, num_blocks=args.blocks, impl=args.impl), num_worlds=args.num_envs)
     rollout = make_rollout(env, args.num_envs)
     rounds = -(-args.episodes // args.num_envs)
     keys = jax.random.split(jax.random.key(args.seed), rounds)

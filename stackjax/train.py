@@ -27,11 +27,14 @@ from typing import Any
 import jax
 import jax.numpy as jnp
 from flax import struct
+from jax.sharding import Mesh
+from jax.sharding import PartitionSpec as P
 
+from stackjax import parallel
 from stackjax.agent.sac import SAC, SACState, params_finite
 from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit
-from stackjax.config import BufferConfig, TrainConfig
+from stackjax.config import AgentConfig, BufferConfig, TrainConfig
 from stackjax.curriculum import Stage, make_stages
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.evaluate import make_evaluator, summarize
@@ -40,7 +43,15 @@ from stackjax.logger import RunLogger, truncate_metrics
 from stackjax.provenance import device_name, utc_now, versions
 
 PRESETS: dict[str, TrainConfig] = {
-    "gpu": TrainConfig(preset="gpu"),
+    # 1,024 envs x 16 updates of 4,096 (replay ratio 64) learnt pick-and-place where
+    # 4,096 envs x 4 updates (ratio 4) did not: experiments/results/LOG.md, 2026-12-13.
+    "gpu": TrainConfig(
+        preset="gpu",
+        num_envs=1024,
+        updates_per_step=16,
+        eval_every=1_000_000,
+        agent=AgentConfig(tau=0.005),
+    ),
     "cpu": TrainConfig(
         preset="cpu",
         num_envs=16,
@@ -89,19 +100,32 @@ class Trainer:
     updates_per_chunk: int
 
 
-def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None) -> Trainer:
+def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh: Mesh | None = None) -> Trainer:
     """Training functions for `stage`; `env` / `eval_env` override the StackEnvs the
-    stage's configs describe (tests pass a PointReach)."""
-    env = env if env is not None else StackEnv(stage.env)
+    stage's configs describe (tests pass a PointReach). With a `mesh` of several
+    devices, each device steps `num_envs / devices` envs into its own buffer rows and
+    draws `batch_size / devices` of each batch (`stackjax.parallel`); the agent is
+    replicated and every device applies the mean gradient."""
+    devices = 1 if mesh is None else mesh.size
+    axis = parallel.AXIS if devices > 1 else None
+    # Per-device sizes; the functions below see only their device's share.
+    num_envs = parallel.split_evenly(config.num_envs, devices, "num_envs")
+    batch_size = parallel.split_evenly(config.batch_size, devices, "batch_size")
+    num_updates = config.updates_per_step
+    if env is None:
+        shared = eval_env is None and stage.eval_env == stage.env  # one env trains and evaluates
+        env = StackEnv(stage.env, num_worlds=max(num_envs, config.eval_episodes) if shared else num_envs)
+        eval_env = env if shared else eval_env
     if eval_env is None:
-        eval_env = env if stage.eval_env == stage.env else StackEnv(stage.eval_env)
-    sac = SAC(config.agent, config.blocks)
-    buffer = make_her_buffer(config.buffer, config.num_envs, env.max_episode_steps, env.num_slots)
-    num_envs, batch_size, num_updates = config.num_envs, config.batch_size, config.updates_per_step
+        eval_env = StackEnv(stage.eval_env, num_worlds=config.eval_episodes)
+    sac = SAC(config.agent, config.blocks, axis_name=axis)
+    local_buffer = dataclasses.replace(config.buffer, capacity=config.buffer.capacity // devices)
+    buffer = make_her_buffer(local_buffer, num_envs, env.max_episode_steps, env.num_slots)
 
     def init(key: jax.Array, agent: SACState) -> TrainState:
         key_env, key_train = jax.random.split(key)
-        env_state = jax.vmap(env.reset)(jax.random.split(key_env, num_envs))
+        reset_keys = parallel.device_rows(lambda k, shape: jax.random.split(k, shape[0]), key_env, (num_envs,), axis)
+        env_state = jax.vmap(env.reset)(reset_keys)
         # reset returns final_obs = obs; a donated state needs every leaf in its own buffer
         env_state = env_state.replace(final_obs=jax.tree.map(jnp.copy, env_state.final_obs))
         return TrainState(agent=agent, env=env_state, buffer=buffer.init(), key=key_train)
@@ -118,20 +142,20 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None) -> Tr
         valid = ~env_state.blown_up  # [E]
         buffer_state = buffer.add(state.buffer, obs, action, env_state.final_obs, env_state.truncated, valid)
         agent = sac.observe(state.agent, obs)
-        # No update until the buffer holds a finished episode.
-        can_learn = buffer.can_sample(buffer_state)
+        # No update until the buffer (every device's) holds a finished episode.
+        can_learn = parallel.all_true(buffer.can_sample(buffer_state), axis)
         skip_metrics = jax.tree.map(jnp.zeros_like, jax.eval_shape(learn, agent, buffer_state, key_learn)[1])
         agent, learn_metrics = jax.lax.cond(
             can_learn, learn, lambda a, b, k: (a, skip_metrics), agent, buffer_state, key_learn
         )
         ended = env_state.truncated & valid  # [E]
-        episodes = {
+        counts = {
             "blown_up": jnp.sum(env_state.blown_up),
             "episodes": jnp.sum(ended),
             "successes": jnp.sum(ended & env_state.success),
             "blocks_placed": jnp.sum(jnp.where(ended, count_placed(env_state.final_obs), 0)),
-            "reward": jnp.mean(env_state.reward),
         }
+        episodes = parallel.total(counts, axis) | {"reward": parallel.mean(jnp.mean(env_state.reward), axis)}
         new_state = TrainState(agent=agent, env=env_state, buffer=buffer_state, key=key)
         return new_state, (learn_metrics, can_learn, episodes)
 
@@ -146,15 +170,27 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None) -> Tr
         metrics |= {
             "reward": jnp.mean(episodes["reward"]),
             "updates": jnp.sum(learned) * num_updates,
-            "buffer_transitions": buffer.num_transitions(state.buffer),
+            "buffer_transitions": parallel.total(buffer.num_transitions(state.buffer), axis),
         }
         return state, metrics
 
+    if axis is not None:
+        # Envs and buffer rows split along their leading axis; agent and key replicated.
+        # MJX's solver mixes device-varying and replicated values in one lax.cond,
+        # which shard_map's replication check rejects: the check is off, and
+        # tests/test_parallel.py checks that the agent stays the same on every device.
+        spec = TrainState(agent=P(), env=P(axis), buffer=P(axis), key=P())
+        shard = lambda f, in_specs, out_specs: jax.shard_map(
+            f, mesh=mesh, in_specs=in_specs, out_specs=out_specs, check_vma=False
+        )
+        init = shard(init, (P(), P()), spec)
+        train_chunk = shard(train_chunk, (spec,), (spec, P()))
     return Trainer(
         init=init,
         train_chunk=train_chunk,
-        evaluate=make_evaluator(eval_env, sac, config.eval_episodes),
-        env_steps_per_chunk=config.chunk_steps * num_envs,
+        # evaluation runs the whole agent on the whole set of episodes, unsharded
+        evaluate=make_evaluator(eval_env, SAC(config.agent, config.blocks), config.eval_episodes),
+        env_steps_per_chunk=config.chunk_steps * config.num_envs,
         updates_per_chunk=config.chunk_steps * num_updates,
     )
 
@@ -244,6 +280,8 @@ class _Run:
         self.run_dir.mkdir(parents=True, exist_ok=True)
         self.stages = make_stages(config)
         self.checkpointer = Checkpointer(self.run_dir / "checkpoints", writer=True)
+        mesh = parallel.make_mesh(config.devices)
+        self.mesh = mesh if mesh.size > 1 else None
         key_agent, self.key = jax.random.split(jax.random.key(config.seed))
         self.agent = SAC(config.agent, config.blocks).init(key_agent)
         self.progress = Progress()
@@ -262,7 +300,8 @@ class _Run:
             self.logger.message(f"checkpoint {problem}: skipped")
         if config.resume:
             self.logger.message(f"resumed from step {self.progress.env_steps:,} in {self.checkpointer.directory}")
-        self.started = time.perf_counter() - self.progress.wall_s
+        self.process_started = time.perf_counter()
+        self.started = self.process_started - self.progress.wall_s
         self.stopped = self.diverged = False
 
     @property
@@ -272,14 +311,21 @@ class _Run:
     def wall(self) -> float:
         return time.perf_counter() - self.started
 
+    def out_of_time(self) -> bool:
+        limit = self.config.max_minutes
+        return limit is not None and time.perf_counter() - self.process_started >= 60 * limit
+
     def train_stage(self, stop: StopRequest) -> None:
         """Train the current stage until it advances, the budget ends or a stop is
         requested; the stage's agent carries on to the next."""
         config, progress = self.config, self.progress
         stage = self.stages[progress.stage]
         env, eval_env = self.make_env(stage) if self.make_env else (None, None)
-        trainer = make_train(config, stage, env, eval_env)
+        trainer = make_train(config, stage, env, eval_env, self.mesh)
         self.key, key_init, key_eval = jax.random.split(self.key, 3)
+        if self.mesh is not None:  # a fresh or restored agent starts on one device
+            self.agent, self.key = jax.device_put((self.agent, self.key), parallel.replicated(self.mesh))
+            key_init, key_eval = jax.device_put((key_init, key_eval), parallel.replicated(self.mesh))
         state = jax.jit(trainer.init)(key_init, self.agent)
         start = time.perf_counter()
         chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
@@ -303,7 +349,7 @@ class _Run:
             record = _train_record(metrics, seconds, trainer)
             self._log("train", stage, **record)
             self.logger.progress(progress.env_steps, stage.name, record["env_steps_per_s"], progress.last_success)
-            if stop.requested:
+            if stop.requested or self.out_of_time():
                 self.stopped = True
                 self.save()
                 self.logger.message(f"stopped: checkpoint at {progress.env_steps:,} env steps in {self.run_dir}")
@@ -439,6 +485,9 @@ def _preset_in(argv: list[str]) -> str | None:
 
 
 def _check(config: TrainConfig) -> None:
+    devices = parallel.make_mesh(config.devices).size
+    for name in ("num_envs", "batch_size"):
+        parallel.split_evenly(getattr(config, name), devices, name)
     if config.resume:
         directory = (config.run_dir or default_run_dir(config)) / "checkpoints"
         checkpointer = Checkpointer(directory) if directory.is_dir() else None
@@ -448,10 +497,12 @@ def _check(config: TrainConfig) -> None:
 
 
 def main(argv: list[str] | None = None) -> None:
+    parallel.initialize_distributed()  # multi-host runs only: JAX_COORDINATOR_ADDRESS
     config = parse_args(sys.argv[1:] if argv is None else argv)
     print(
         f"stackjax: {config.curriculum} curriculum to {config.blocks} blocks, {config.agent.arch}, "
-        f"{config.num_envs} envs on {device_name()} ({jax.default_backend()}); versions {versions()}",
+        f"{config.num_envs} envs on {config.devices or jax.device_count()} x {device_name()} "
+        f"({jax.default_backend()}); versions {versions()}",
         file=sys.stderr,
     )
     try:

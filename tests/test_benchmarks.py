@@ -72,3 +72,18 @@ def test_update_throughput_refuses_bad_input(args, needle):
     done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 2
     assert needle in done.stderr and "Traceback" not in done.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--devices", "0"], "--devices"),
+        (["--envs-per-device", "0"], "--envs-per-device"),
+        (["--arch", "cnn"], "--arch"),
+    ],
+)
+def test_scaling_refuses_bad_input(args, needle):
+    script = ROOT / "benchmarks" / "scaling.py"
+    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 2
+    assert needle in done.stderr and "Traceback" not in done.stderr

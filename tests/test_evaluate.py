@@ -3,6 +3,7 @@ of its checkpoint (zero-shot on more blocks) with an offscreen video."""
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import pathlib
@@ -12,6 +13,8 @@ import sys
 import imageio.v2 as imageio
 import numpy as np
 import pytest
+
+from stackjax.logger import read_metrics
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "JAX_PLATFORMS": "cpu", "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
@@ -69,3 +72,9 @@ def test_plot_draws_the_learning_curve(smoke_run, tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     image = imageio.imread(out)
     assert image.shape[0] > 200 and image.shape[1] > 400 and image.std() > 5
+    # the CSV beside it holds every evaluation of the run, in order
+    evals = [r for r in read_metrics(run_dir) if r["kind"] == "eval"]
+    with out.with_suffix(".csv").open() as file:
+        rows = list(csv.DictReader(file))
+    assert [int(r["env_steps"]) for r in rows] == [r["env_steps"] for r in evals]
+    assert [float(r["success_rate"]) for r in rows] == [r["eval/success_rate"] for r in evals]

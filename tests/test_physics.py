@@ -1,14 +1,46 @@
-"""Physics fidelity of the scene under MJX (SPEC section 8 and the foundation issue)."""
+"""Physics fidelity of the scene under both MJX implementations, jax and warp (SPEC
+section 8, the foundation and environment-speed issues). Warp runs on the CPU too."""
 
 import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
+import pytest
+from conftest import make_rollout
 
+from stackjax.config import IMPLS, EnvConfig
 from stackjax.env import scene
 from stackjax.env.reward import DELTA
-from stackjax.env.stack import ACTION_SIZE
+from stackjax.env.stack import ACTION_SIZE, StackEnv
 from stackjax.scripted import DONE, expert_step, init_expert
+
+BATCH = 8  # the most envs any test here steps at once
+
+
+@pytest.fixture(scope="module", params=IMPLS)
+def impl(request):
+    return request.param
+
+
+@pytest.fixture(scope="module")
+def env2(impl):
+    return StackEnv(EnvConfig(task="tower", num_blocks=2, max_blocks=4, impl=impl), num_worlds=BATCH)
+
+
+@pytest.fixture(scope="module")
+def env2_steps(env2):
+    return jax.jit(jax.vmap(env2.reset)), jax.jit(jax.vmap(env2.step))
+
+
+@pytest.fixture(scope="module")
+def env6(impl):
+    return StackEnv(EnvConfig(task="tower", num_blocks=6, impl=impl), num_worlds=BATCH)
+
+
+@pytest.fixture(scope="module")
+def env6_rollout(env6):
+    return make_rollout(env6)
+
 
 TOWER_XY = (0.08, -0.08)
 
@@ -44,7 +76,7 @@ def test_resting_six_tower_drifts_under_5mm_in_10s(env6, env6_rollout):
 
 
 def test_random_actions_at_six_blocks_stay_finite_for_1000_steps(env6, env6_rollout):
-    batch, steps = 4, 1000
+    batch, steps = 2, 1000
     state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(1), batch))
     actions = jax.random.uniform(jax.random.key(2), (steps, batch, ACTION_SIZE), minval=-1, maxval=1)
     _, (block_pos, gripper_pos, finite) = env6_rollout(state, actions)

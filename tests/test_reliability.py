@@ -225,7 +225,7 @@ def mlp_checkpoint(tmp_path_factory):
     return tmp_path / "run"
 
 
-BAD_INPUT = [  # 35 cases over the four CLIs; the benchmarks' own are in test_benchmarks
+BAD_INPUT = [  # 38 cases over the four CLIs; the benchmarks' own are in test_benchmarks
     (train_lib, ["--blocks", "0"], "--blocks"),
     (train_lib, ["--blocks", "10"], "--blocks"),
     (train_lib, ["--num-envs", "0"], "--num-envs"),
@@ -242,6 +242,9 @@ BAD_INPUT = [  # 35 cases over the four CLIs; the benchmarks' own are in test_be
     (train_lib, ["--capacity", "100"], "--capacity"),
     (train_lib, ["--discount", "1.0"], "--discount"),
     (train_lib, ["--resume"], "--resume"),
+    (train_lib, ["--devices", "0"], "--devices"),
+    (train_lib, ["--devices", "64"], "--devices"),  # more than JAX sees
+    (train_lib, ["--max-minutes", "0"], "--max-minutes"),
     (train_lib, ["--run-dir", "{file}"], "--run-dir"),
     (
         train_lib,
@@ -287,3 +290,20 @@ def test_every_cli_refuses_bad_input_with_one_line_and_exit_2(module, args, need
     assert err.startswith("error:") and needle in err and len(err.splitlines()) == 1, err
     assert file.read_text() == "keep me" and not (tmp_path / "run").exists()  # nothing written or lost
     assert sorted(p.name for p in mlp_checkpoint.rglob("*")) == before
+
+
+def test_video_without_an_offscreen_renderer_stops_before_evaluating(mlp_checkpoint, tmp_path, capsys, monkeypatch):
+    import mujoco
+
+    def no_display(*args, **kwargs):
+        raise RuntimeError("no OpenGL context")
+
+    monkeypatch.setattr(mujoco, "Renderer", no_display)
+    video = tmp_path / "episode.mp4"
+    with pytest.raises(SystemExit) as exit:
+        evaluate_lib.main(["--run-dir", str(mlp_checkpoint), "--blocks", "2", "--video", str(video)])
+    err = capsys.readouterr()
+    assert exit.value.code == 2 and not err.out  # no evaluation result was printed
+    line = err.err.strip()
+    assert line.startswith("error: --video") and "MUJOCO_GL" in line and len(line.splitlines()) == 1, line
+    assert not video.exists()

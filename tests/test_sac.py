@@ -22,7 +22,7 @@ SMALL = dict(mp_rounds=1, embed_size=32, head_size=32, mlp_size=64)
 def test_tanh_gaussian_log_prob_is_the_change_of_variables_density():
     mean = jnp.array([[0.3, -1.0, 2.0, 0.0]])
     log_std = jnp.array([[-0.5, 0.2, -1.0, 0.0]])
-    action, log_prob = sample_tanh_gaussian(mean, log_std, jax.random.key(0))
+    action, log_prob = sample_tanh_gaussian(mean, log_std, jax.random.normal(jax.random.key(0), mean.shape))
     u = jnp.arctanh(action)
     std = jnp.exp(log_std)
     gaussian = -0.5 * ((u - mean) / std) ** 2 - log_std - 0.5 * jnp.log(2 * jnp.pi)

@@ -157,6 +157,16 @@ def test_sigterm_saves_and_returns(tmp_path):
     assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # handler restored
 
 
+def test_max_minutes_ends_the_segment_after_one_chunk_with_a_checkpoint(tmp_path):
+    chunk = NUM_ENVS * CHUNK_STEPS
+    config = tiny_config(tmp_path / "run", 100 * chunk, eval_every=10**6, max_minutes=1e-6)
+    summary = train_lib.train(config, make_env=reach_envs)
+    assert summary["stopped"] and not summary["done"] and summary["env_steps"] == chunk
+    checkpointer = Checkpointer(tmp_path / "run" / "checkpoints")
+    assert checkpointer.latest_step() == chunk
+    checkpointer.close()
+
+
 def test_help_documents_every_flag(capsys):
     with pytest.raises(SystemExit) as exit:
         train_lib.main(["--help"])
@@ -164,7 +174,7 @@ def test_help_documents_every_flag(capsys):
     text = capsys.readouterr().out
     for flag in ["--curriculum", "--arch", "--mp-rounds", "--num-envs", "--batch-size", "--updates-per-step",
                  "--total-steps", "--seed", "--run-dir", "--resume", "--eval-every", "--eval-episodes",
-                 "--advance-threshold", "--preset"]:  # fmt: skip
+                 "--advance-threshold", "--preset", "--max-minutes", "--devices"]:  # fmt: skip
         assert flag in text, flag
     assert "Parallel environments" in text  # field docstrings are the help
 

@@ -17,9 +17,9 @@ from stackjax.env.stack import Observation
 LOG_2 = 0.6931471805599453
 
 
-def sample_tanh_gaussian(mean: jax.Array, log_std: jax.Array, key: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """Reparameterised action tanh(mean + std eps) [..., A] and its log-probability [...]."""
-    noise = jax.random.normal(key, mean.shape)
+def sample_tanh_gaussian(mean: jax.Array, log_std: jax.Array, noise: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """Reparameterised action tanh(mean + std noise) [..., A], noise ~ N(0, 1) of the
+    same shape, and its log-probability [...]."""
     pre_tanh = mean + jnp.exp(log_std) * noise
     gaussian = -0.5 * noise**2 - log_std - 0.5 * jnp.log(2 * jnp.pi)
     # log(1 - tanh(u)^2) = 2 (log 2 - u - softplus(-2u)), stable for large |u|
@@ -44,11 +44,11 @@ def critic_loss(
     reward: jax.Array,  # [B]
     next_obs: Observation,  # [B, ...] normalised
     discount: float,
-    key: jax.Array,
+    noise: jax.Array,  # [B, 4] N(0, 1), for the next action
 ):
     """Mean squared soft Bellman error of both critics against min of the twin targets."""
     mean, log_std = networks.actor.apply(actor_params, next_obs)
-    next_action, next_log_prob = sample_tanh_gaussian(mean, log_std, key)
+    next_action, next_log_prob = sample_tanh_gaussian(mean, log_std, noise)
     next_q = jnp.min(networks.critic.apply(target_critic_params, next_obs, next_action), axis=0)  # [B]
     target = jax.lax.stop_gradient(reward + discount * (next_q - alpha * next_log_prob))
     q = networks.critic.apply(critic_params, obs, action)  # [2, B]
@@ -56,11 +56,12 @@ def critic_loss(
     return loss, {"critic_loss": loss, "q": jnp.mean(q), "target_q": jnp.mean(target)}
 
 
-def actor_loss(actor_params, critic_params, alpha: jax.Array, networks: Networks, obs: Observation, key: jax.Array):
-    """Maximise min-Q of the policy's action plus alpha x entropy. The auxiliary output
-    carries the log-probabilities [B] on to the temperature loss."""
+def actor_loss(actor_params, critic_params, alpha: jax.Array, networks: Networks, obs: Observation, noise: jax.Array):
+    """Maximise min-Q of the policy's action (noise [B, 4] ~ N(0, 1)) plus alpha x
+    entropy. The auxiliary output carries the log-probabilities [B] on to the
+    temperature loss."""
     mean, log_std = networks.actor.apply(actor_params, obs)
-    action, log_prob = sample_tanh_gaussian(mean, log_std, key)
+    action, log_prob = sample_tanh_gaussian(mean, log_std, noise)
     q = jnp.min(networks.critic.apply(critic_params, obs, action), axis=0)
     loss = jnp.mean(alpha * log_prob - q)
     return loss, ({"actor_loss": loss, "entropy": -jnp.mean(log_prob)}, log_prob)

@@ -10,6 +10,7 @@ import jax
 import jax.numpy as jnp
 from flax import struct
 
+from stackjax import parallel
 from stackjax.env.stack import BLOCK_FEATURES, GOAL_FEATURES, ROBOT_FEATURES, Observation
 
 STD_EPS = 1e-2  # floor on the std: constant features (e.g. a parked finger) stay finite
@@ -25,11 +26,12 @@ class RunningStats:
     def zeros(cls, size: int) -> RunningStats:
         return cls(count=jnp.zeros(()), mean=jnp.zeros(size), sum_sq=jnp.zeros(size))
 
-    def update(self, x: jax.Array, weight: jax.Array) -> RunningStats:
-        """Merge samples x [S, F] with 0/1 weights [S] (Chan et al.'s parallel update)."""
-        n = jnp.sum(weight)
-        batch_mean = jnp.sum(x * weight[:, None], 0) / jnp.maximum(n, 1.0)
-        batch_sum_sq = jnp.sum(weight[:, None] * (x - batch_mean) ** 2, 0)
+    def update(self, x: jax.Array, weight: jax.Array, axis_name: str | None = None) -> RunningStats:
+        """Merge samples x [S, F] with 0/1 weights [S] (Chan et al.'s parallel update),
+        those of every device along `axis_name` too."""
+        n = parallel.total(jnp.sum(weight), axis_name)
+        batch_mean = parallel.total(jnp.sum(x * weight[:, None], 0), axis_name) / jnp.maximum(n, 1.0)
+        batch_sum_sq = parallel.total(jnp.sum(weight[:, None] * (x - batch_mean) ** 2, 0), axis_name)
         total = self.count + n
         delta = batch_mean - self.mean
         frac = n / jnp.maximum(total, 1.0)
@@ -60,15 +62,15 @@ def init_normalizer() -> NormalizerState:
     )
 
 
-def update_normalizer(state: NormalizerState, obs: Observation) -> NormalizerState:
-    """Add a batch of observations (any leading shape) to the statistics; only active
-    block slots count."""
+def update_normalizer(state: NormalizerState, obs: Observation, axis_name: str | None = None) -> NormalizerState:
+    """Add a batch of observations (any leading shape; with `axis_name`, every
+    device's) to the statistics; only active block slots count."""
     robot = obs.robot.reshape(-1, ROBOT_FEATURES)
     mask = obs.mask.reshape(-1).astype(jnp.float32)
     return NormalizerState(
-        robot=state.robot.update(robot, jnp.ones(robot.shape[0])),
-        block=state.block.update(obs.blocks.reshape(-1, BLOCK_FEATURES), mask),
-        goal=state.goal.update(obs.goal.reshape(-1, GOAL_FEATURES), mask),
+        robot=state.robot.update(robot, jnp.ones(robot.shape[0]), axis_name),
+        block=state.block.update(obs.blocks.reshape(-1, BLOCK_FEATURES), mask, axis_name),
+        goal=state.goal.update(obs.goal.reshape(-1, GOAL_FEATURES), mask, axis_name),
     )
 
 

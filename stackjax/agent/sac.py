@@ -5,6 +5,10 @@ ICRA 2020, https://arxiv.org/abs/1912.11032).
 Twin critics with Polyak-averaged targets, a tanh-Gaussian policy, automatic entropy
 tuning and epsilon-uniform exploration. Everything is a pure function of `SACState`;
 the normaliser's statistics live in it too, so they travel with the weights.
+
+With `axis_name` set, the methods run inside `shard_map` on each device's share of the
+envs and the batch: gradients are averaged and normaliser statistics gathered across
+devices, so every device keeps the same agent (`stackjax.parallel`).
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import jax.numpy as jnp
 import optax
 from flax import struct
 
+from stackjax import parallel
 from stackjax.agent import losses
 from stackjax.agent.networks import Networks, make_networks
 from stackjax.agent.normalizer import NormalizerState, init_normalizer, normalize, update_normalizer
@@ -40,10 +45,11 @@ class SACState:
 @dataclasses.dataclass(frozen=True)
 class SAC:
     """The agent for observations with `num_slots` block slots. Its methods are pure
-    and jit-compatible; `config` and `num_slots` are static."""
+    and jit-compatible; `config`, `num_slots` and `axis_name` are static."""
 
     config: AgentConfig
     num_slots: int
+    axis_name: str | None = None  # the mesh axis of data parallelism, inside shard_map
 
     @property
     def networks(self) -> Networks:
@@ -89,8 +95,11 @@ class SAC:
         return normalize(state.normalizer, obs, self.config.obs_clip)
 
     def observe(self, state: SACState, obs: Observation) -> SACState:
-        """Add collected observations to the normaliser's statistics."""
-        return state.replace(normalizer=update_normalizer(state.normalizer, obs))
+        """Add collected observations (every device's) to the normaliser's statistics."""
+        return state.replace(normalizer=update_normalizer(state.normalizer, obs, self.axis_name))
+
+    def _rows(self, draw, key: jax.Array, shape: tuple[int, ...]) -> jax.Array:
+        return parallel.device_rows(draw, key, shape, self.axis_name)
 
     def act(self, state: SACState, obs: Observation, key: jax.Array | None, deterministic: bool = False) -> jax.Array:
         """Actions [..., 4] for raw observations: the policy's mean if deterministic,
@@ -100,9 +109,10 @@ class SAC:
         if deterministic:
             return jnp.tanh(mean)
         key_policy, key_uniform, key_coin = jax.random.split(key, 3)
-        action, _ = losses.sample_tanh_gaussian(mean, log_std, key_policy)
-        uniform = jax.random.uniform(key_uniform, action.shape, minval=-1.0, maxval=1.0)
-        explore = jax.random.bernoulli(key_coin, self.config.random_action_prob, action.shape[:-1])
+        action, _ = losses.sample_tanh_gaussian(mean, log_std, self._rows(jax.random.normal, key_policy, mean.shape))
+        uniform = self._rows(lambda k, s: jax.random.uniform(k, s, minval=-1.0, maxval=1.0), key_uniform, mean.shape)
+        coin = lambda k, s: jax.random.bernoulli(k, self.config.random_action_prob, s)
+        explore = self._rows(coin, key_coin, mean.shape[:-1])
         return jnp.where(explore[..., None], uniform, action)
 
     def update(self, state: SACState, batch: Transition, key: jax.Array) -> tuple[SACState, dict]:
@@ -114,6 +124,11 @@ class SAC:
         obs, next_obs = self.normalize(state, batch.obs), self.normalize(state, batch.next_obs)
         key_critic, key_actor = jax.random.split(key)
         alpha = jnp.exp(state.log_alpha)
+        shape = batch.action.shape  # [B, 4]
+        noise_next, noise_now = (
+            self._rows(jax.random.normal, key_critic, shape),
+            self._rows(jax.random.normal, key_actor, shape),
+        )
 
         critic_grad_fn = jax.value_and_grad(losses.critic_loss, has_aux=True)
         (_, critic_metrics), critic_grads = critic_grad_fn(
@@ -127,14 +142,18 @@ class SAC:
             batch.reward,
             next_obs,
             c.discount,
-            key_critic,
+            noise_next,
         )
         actor_grad_fn = jax.value_and_grad(losses.actor_loss, has_aux=True)
         (_, (actor_metrics, log_prob)), actor_grads = actor_grad_fn(
-            state.actor_params, state.critic_params, alpha, networks, obs, key_actor
+            state.actor_params, state.critic_params, alpha, networks, obs, noise_now
         )
         alpha_grad_fn = jax.value_and_grad(losses.alpha_loss, has_aux=True)
         (_, alpha_metrics), alpha_grad = alpha_grad_fn(state.log_alpha, log_prob, c.target_entropy)
+        # Synchronous data parallelism: every device applies the mean gradient.
+        critic_grads, actor_grads, alpha_grad, critic_metrics, actor_metrics, alpha_metrics = parallel.mean(
+            (critic_grads, actor_grads, alpha_grad, critic_metrics, actor_metrics, alpha_metrics), self.axis_name
+        )
 
         critic_updates, critic_opt_state = self._optimizer.update(critic_grads, state.critic_opt_state)
         critic_params = optax.apply_updates(state.critic_params, critic_updates)
@@ -160,12 +179,13 @@ class SAC:
     def update_many(
         self, state: SACState, sample: Callable[[jax.Array], Transition], key: jax.Array, num_updates: int
     ) -> tuple[SACState, dict]:
-        """`num_updates` scanned updates, each on a fresh batch `sample(key)`; metrics
-        are the mean over the updates, `skipped_updates` their count."""
+        """`num_updates` scanned updates, each on a fresh batch `sample(key)` (a key of
+        each device's own); metrics are the mean over the updates, `skipped_updates`
+        their count."""
 
         def body(state, key):
             key_sample, key_update = jax.random.split(key)
-            return self.update(state, sample(key_sample), key_update)
+            return self.update(state, sample(parallel.device_key(key_sample, self.axis_name)), key_update)
 
         state, metrics = jax.lax.scan(body, state, jax.random.split(key, num_updates))
         skipped = jnp.sum(metrics.pop("skipped_updates"))

@@ -34,7 +34,7 @@ class ReachState:
     reward: jax.Array  # []
     success: jax.Array  # [] bool
     truncated: jax.Array  # [] bool
-    blown_up: jax.Array  # [] bool, always False: the point cannot blow up
+    blown_up: jax.Array  # [] bool, a non-finite position (never, for actions in [-1, 1])
     step_count: jax.Array  # [] int32
     key: jax.Array
 
@@ -60,7 +60,7 @@ class PointReach:
             reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
             success=is_success(obs.block_pos, obs.goal, obs.mask),
             truncated=jnp.array(False),
-            blown_up=jnp.array(False),
+            blown_up=jnp.zeros((), bool),
             step_count=jnp.array(0, jnp.int32),
             key=key,
         )
@@ -81,7 +81,7 @@ class PointReach:
             reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
             success=is_success(obs.block_pos, obs.goal, obs.mask),
             truncated=truncated,
-            blown_up=jnp.array(False),
+            blown_up=~jnp.all(jnp.isfinite(position)),
             step_count=jnp.where(truncated, 0, step_count),
             key=key,
         )

@@ -87,3 +87,16 @@ def _set_position_gain(model: mujoco.MjModel, actuator: str, kp: float) -> None:
     i = model.actuator(actuator).id
     model.actuator_gainprm[i, 0] = kp
     model.actuator_biasprm[i, 1] = -kp
+
+
+def max_contacts(num_blocks: int) -> int:
+    """Contacts one world may hold at once, for sizing the warp implementation's pool:
+    4 per cube on the table, 4 per touching cube pair (about one per cube in a tower
+    or pyramid, with margin), 8 per finger pad and 4 per pad on the table."""
+    return 8 * num_blocks + 24
+
+
+def max_constraint_rows(num_blocks: int) -> int:
+    """Constraint rows of one world: a pyramidal-cone contact of condim 3 takes 4 rows,
+    a pad contact (condim 4) 6, plus the finger joint limits."""
+    return 4 * max_contacts(num_blocks) + 2 * 16 + 4

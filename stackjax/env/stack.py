@@ -82,17 +82,34 @@ class StackEnv:
     `config.padded_blocks` slots. Inactive cubes rest far off the table, masked.
     """
 
-    def __init__(self, config: EnvConfig):
+    def __init__(self, config: EnvConfig, num_worlds: int = 1):
+        """`num_worlds`: the most envs stepped together under `jax.vmap`. The warp
+        implementation pools the contacts and constraints of all of them in arrays
+        sized here; the jax implementation ignores it."""
         require_impl(config.impl)
+        if not (isinstance(num_worlds, int) and num_worlds >= 1):
+            raise ValueError(f"num_worlds must be a positive integer; got {num_worlds!r}")
         self.config = config
         self.num_blocks = config.num_blocks
         self.num_slots = config.padded_blocks
+        self.num_worlds = num_worlds
         self.mj_model = scene.build_mj_model(config.num_blocks, config.physics)
         self.mjx_model = mjx.put_model(self.mj_model, impl=config.impl)
-        self._data_template = mjx.make_data(self.mj_model, impl=config.impl)
+        sizes = {}
+        if config.impl == "warp":
+            contacts = scene.max_contacts(config.num_blocks)
+            sizes = {"naconmax": num_worlds * contacts, "njmax": scene.max_constraint_rows(config.num_blocks)}
+        self._data_template = mjx.make_data(self.mj_model, impl=config.impl, **sizes)
         self._ctrl_low = jnp.asarray(self.mj_model.actuator_ctrlrange[:, 0], jnp.float32)
         self._ctrl_high = jnp.asarray(self.mj_model.actuator_ctrlrange[:, 1], jnp.float32)
         self._parked = jnp.asarray(scene.parked_positions(config.num_blocks))  # [N, 3]
+
+    def pool_use(self, data: mjx.Data) -> jax.Array:
+        """Warp only: [contacts in use / pool size, largest constraint rows of a world /
+        rows per world] of a batched `data`; a value of 1 means the pool overflowed and
+        `num_worlds` or `scene.max_contacts` must grow."""
+        pool = data._impl  # the warp implementation's own arrays
+        return jnp.stack([pool.nacon[0] / pool.naconmax, jnp.max(pool.nefc) / pool.njmax]).astype(jnp.float32)
 
     @property
     def dt(self) -> float:
@@ -161,7 +178,7 @@ class StackEnv:
         fresh = self.reset(key_reset)
         keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(ended, a, b), new, old)
         return State(
-            data=keep(fresh.data, data),
+            data=_restart_where(ended, fresh.data, data),
             obs=keep(fresh.obs, obs),
             final_obs=obs,
             reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
@@ -215,6 +232,18 @@ def _physics_failed(data, obs: Observation) -> jax.Array:
     outside = (jnp.abs(pos[:, 0]) > WORKSPACE_XY_LIMIT) | (jnp.abs(pos[:, 1]) > WORKSPACE_XY_LIMIT)
     outside |= (pos[:, 2] < WORKSPACE_Z_LIMITS[0]) | (pos[:, 2] > WORKSPACE_Z_LIMITS[1])
     return ~finite | jnp.any(obs.mask & outside)
+
+
+# The fields of mjx.Data that define the physics state: `mjx.step` recomputes every
+# other one from these. A reset selects only them, which also keeps the warp
+# implementation's contact pool (one array for all worlds, not per env) out of the
+# per-env select.
+PHYSICS_STATE_FIELDS = ("time", "qpos", "qvel", "act", "qacc_warmstart", "ctrl")
+
+
+def _restart_where(ended: jax.Array, fresh: mjx.Data, data: mjx.Data) -> mjx.Data:
+    """`data` with the physics state of `fresh` where `ended`."""
+    return data.replace(**{f: jnp.where(ended, getattr(fresh, f), getattr(data, f)) for f in PHYSICS_STATE_FIELDS})
 
 
 def require_impl(impl: str) -> None:
