@@ -50,17 +50,25 @@ class Args:
     """Random seed."""
     out: pathlib.Path | None = None
     """Write the JSON rows here."""
+    profile: pathlib.Path | None = None
+    """Trace each SAC-update measurement here (one subfolder per arch and batch size),
+    for TensorBoard's profile plugin or ui.perfetto.dev: where an update's time goes."""
 
 
-def timed(fn, *args) -> tuple[float, float]:
-    """(seconds of one call after compiling, compile seconds)."""
+def timed(fn, *args, profile: pathlib.Path | None = None) -> tuple[float, float]:
+    """(seconds of one call after compiling, compile seconds); with `profile`, one more
+    call is traced there (TensorBoard's profile plugin, and a Perfetto trace)."""
     start = time.perf_counter()
     compiled = jax.jit(fn).lower(*args).compile()
     compile_s = time.perf_counter() - start
     jax.block_until_ready(compiled(*args))  # warm
     start = time.perf_counter()
     jax.block_until_ready(compiled(*args))
-    return time.perf_counter() - start, compile_s
+    seconds = time.perf_counter() - start
+    if profile is not None:
+        with jax.profiler.trace(str(profile), create_perfetto_trace=True):
+            jax.block_until_ready(compiled(*args))
+    return seconds, compile_s
 
 
 def filled(buffer, key) -> BufferState:
@@ -81,7 +89,7 @@ def sample_batches(buffer, state, batch_size: int, count: int, key):
     return jax.vmap(lambda k: buffer.sample(state, k, batch_size))(jax.random.split(key, count))
 
 
-def measure_updates(sac: SAC, batches, updates: int, key) -> tuple[float, float]:
+def measure_updates(sac: SAC, batches, updates: int, key, profile: pathlib.Path | None = None) -> tuple[float, float]:
     """Seconds per update, over `updates` scanned updates on pre-sampled batches."""
 
     def run(state, batches, key):
@@ -92,7 +100,7 @@ def measure_updates(sac: SAC, batches, updates: int, key) -> tuple[float, float]
 
         return jax.lax.scan(body, state, (batches, jax.random.split(key, updates)))
 
-    seconds, compile_s = timed(run, sac.init(key), batches, key)
+    seconds, compile_s = timed(run, sac.init(key), batches, key, profile=profile)
     return seconds / updates, compile_s
 
 
@@ -159,7 +167,8 @@ def main(argv: list[str] | None = None) -> None:
         sac = SAC(AgentConfig(arch=arch, mp_rounds=args.mp_rounds), args.blocks)
         for batch_size in args.batch_sizes:
             batches = sample_batches(buffer, state, batch_size, args.updates, key)
-            seconds, compile_s = measure_updates(sac, batches, args.updates, key)
+            profile = args.profile / f"{arch}-{batch_size}" if args.profile else None
+            seconds, compile_s = measure_updates(sac, batches, args.updates, key, profile)
             rows.append(_row("sac_update", arch, batch_size, seconds, compile_s, common, {"mp_rounds": args.mp_rounds}))
             report(rows, args.out)
             del batches

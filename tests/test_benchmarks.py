@@ -49,8 +49,12 @@ def test_update_throughput_writes_update_and_buffer_rows(tmp_path):
     out = tmp_path / "rows.json"
     script = ROOT / "benchmarks" / "update_throughput.py"
     args = ["--blocks", "2", "--batch-sizes", "8", "--updates", "2", "--num-envs", "4", "--capacity", "2000"]
+    profile = tmp_path / "profile"
     done = subprocess.run(
-        [sys.executable, str(script), *args, "--out", str(out)], capture_output=True, text=True, cwd=ROOT
+        [sys.executable, str(script), *args, "--out", str(out), "--profile", str(profile)],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
     )
     assert done.returncode == 0, done.stderr
     rows = json.loads(out.read_text())
@@ -61,6 +65,8 @@ def test_update_throughput_writes_update_and_buffer_rows(tmp_path):
         assert {"device", "date", "versions", "command", "compile_s"} <= set(row)
     assert rows[0]["bytes_per_transition"] > 0
     assert "| sac_update | renn |" in done.stdout
+    for arch in ("renn", "mlp"):  # one profiler trace per update measurement
+        assert list((profile / f"{arch}-8").rglob("*.xplane.pb")), arch
 
 
 @pytest.mark.parametrize(
