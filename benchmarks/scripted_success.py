@@ -17,7 +17,7 @@ import subprocess
 import sys
 
 from stackjax.cli import parse_or_exit
-from stackjax.config import IMPLS
+from stackjax.config import IMPLS, parse_case
 from stackjax.provenance import utc_now, write_rows
 
 DEFAULT_CASES = (
@@ -90,9 +90,7 @@ def main(argv: list[str] | None = None) -> None:
 
 def check(args: Args) -> None:
     for case in args.cases:
-        task, _, blocks = case.partition(":")
-        if not blocks.isdigit():
-            raise ValueError(f"--cases takes TASK:BLOCKS pairs such as tower:6; got {case!r}")
+        parse_case(case)
     if args.impl not in IMPLS:
         raise ValueError(f"--impl must be one of {', '.join(IMPLS)}; got {args.impl!r}")
     if args.episodes < 1 or args.workers < 1:

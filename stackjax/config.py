@@ -119,6 +119,19 @@ class EnvConfig:
         return STEPS_PER_BLOCK * self.num_blocks
 
 
+def parse_case(case: str) -> tuple[str, int]:
+    """(task, blocks) of a TASK:BLOCKS pair such as tower:6, checked as an EnvConfig;
+    ValueError naming the `cases` flag otherwise."""
+    task, _, blocks = case.partition(":")
+    try:
+        if not blocks.isdigit():
+            raise ValueError("BLOCKS must be a number")
+        EnvConfig(task=task, num_blocks=int(blocks))
+    except ValueError as error:
+        raise ValueError(f"cases takes TASK:BLOCKS pairs such as tower:6; {case!r}: {error}") from None
+    return task, int(blocks)
+
+
 Arch = Literal["renn", "mlp"]
 ARCHS: tuple[str, ...] = ("renn", "mlp")
 

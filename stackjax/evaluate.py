@@ -35,13 +35,20 @@ VIDEO_FPS = 25  # one frame per 0.04 s control step: real time
 
 
 def make_evaluator(
-    env, sac: SAC, num_episodes: int, deterministic: bool = True, record_video: bool = False
+    env,
+    sac: SAC,
+    num_episodes: int,
+    deterministic: bool = True,
+    record: bool = False,
 ) -> Callable[[SACState, jax.Array], dict]:
     """A pure function (agent, key) -> {"success" [E] bool, "blocks_placed" [E]} over
-    one episode in each of `num_episodes` parallel envs; with `record_video` also env 0's
-    joint positions "qpos" [T, nq] (the start, then after steps 1 .. T - 1: step T
-    auto-resets), "goal" [K, 3] and "mask" [K], for rendering. Stochastic evaluation samples the policy without
-    the epsilon-random actions of training."""
+    one episode in each of `num_episodes` parallel envs. With `record`, also every
+    episode's trajectory, for videos, failure modes and attention maps: the
+    observation before each step "obs" [T, E, ...] and its joint positions "qpos"
+    [T, E, nq] (the start, then after steps 1 .. T - 1: step T auto-resets), the block
+    positions after each step "block_pos" [T, E, K, 3], blocks placed "placed" [T, E],
+    "goals" [E, K, 3] and "masks" [E, K]. Stochastic evaluation samples the policy
+    without the epsilon-random actions of training."""
     policy = sac if deterministic else dataclasses.replace(sac, config=_no_epsilon(sac.config))
 
     def evaluate(agent: SACState, key: jax.Array) -> dict:
@@ -51,18 +58,35 @@ def make_evaluator(
         def body(state, key):
             action = policy.act(agent, state.obs, key, deterministic=deterministic)
             next_state = jax.vmap(env.step)(state, action)
-            qpos = state.data.qpos[0] if record_video else None
-            return next_state, (next_state.success, count_placed(next_state.final_obs), qpos)
+            trajectory = (state.obs, state.data.qpos, next_state.final_obs.block_pos) if record else None
+            return next_state, (next_state.success, count_placed(next_state.final_obs), trajectory)
 
         # Every env has all its cubes active, so every episode ends on the last step.
         steps = jax.random.split(key_act, env.max_episode_steps)
-        _, (success, placed, qpos) = jax.lax.scan(body, state, steps)
+        _, (success, placed, trajectory) = jax.lax.scan(body, state, steps)
         result = {"success": success[-1], "blocks_placed": placed[-1]}  # [E], [E]
-        if record_video:
-            result |= {"qpos": qpos, "goal": state.obs.goal[0], "mask": state.obs.mask[0]}
+        if record:
+            obs, qpos, block_pos = trajectory
+            result |= {"obs": obs, "qpos": qpos, "block_pos": block_pos, "placed": placed}
+            result |= {"goals": state.obs.goal, "masks": state.obs.mask}
         return result
 
     return evaluate
+
+
+def policy_env(sac: SAC, task: str, blocks: int, episodes: int, impl: str = "jax") -> StackEnv:
+    """The scene a loaded policy (`load_policy`) plays `episodes` parallel episodes of
+    `task` with `blocks` cubes in, its observations padded to the policy's slots."""
+    config = EnvConfig(task=task, num_blocks=blocks, max_blocks=sac.num_slots, impl=impl)
+    return StackEnv(config, num_worlds=episodes)
+
+
+def run_episodes(
+    env: StackEnv, sac: SAC, agent: SACState, episodes: int, seed: int, deterministic: bool = True, record: bool = False
+) -> dict:
+    """One compiled evaluation (`make_evaluator`) of `episodes` parallel episodes, on the host."""
+    evaluate = jax.jit(make_evaluator(env, sac, episodes, deterministic, record))
+    return jax.device_get(evaluate(agent, jax.random.key(seed)))
 
 
 def summarize(result: dict) -> dict:
@@ -95,26 +119,38 @@ def check_renderer(env: StackEnv) -> None:
         ) from None
 
 
-def render_video(env: StackEnv, episode: dict, path: pathlib.Path, height: int = 240, width: int = 320) -> int:
-    """Render an episode recorded by `make_evaluator(..., record_video=True)` offscreen
-    from the scene's front camera into an mp4, each goal drawn as a translucent cube in
-    its block's colour; returns the number of frames."""
-    import imageio.v2 as imageio
+def render_frames(
+    env: StackEnv, result: dict, episode: int, steps=None, height: int = 240, width: int = 320
+) -> list[np.ndarray]:
+    """Frames [H, W, 3] of one episode of a recorded evaluation (`make_evaluator(...,
+    record=True)`), at `steps` (None: every step), rendered offscreen from the front
+    camera with each goal drawn as a translucent cube in its block's colour."""
     import mujoco
 
     model = copy.deepcopy(env.mj_model)
+    goal, mask = result["goals"][episode], result["masks"][episode]
     for i in range(env.num_blocks):
-        if episode["mask"][i]:
-            model.site_pos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"goal{i}")] = episode["goal"][i]
+        if mask[i]:
+            model.site_pos[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"goal{i}")] = goal[i]
     data = mujoco.MjData(model)
     renderer = mujoco.Renderer(model, height, width)
+    qpos = result["qpos"][:, episode]  # [T, nq]
     frames = []
-    for q in episode["qpos"]:
+    for q in qpos if steps is None else qpos[np.asarray(steps)]:
         data.qpos[:] = q
         mujoco.mj_forward(model, data)
         renderer.update_scene(data, camera="front")
         frames.append(renderer.render().copy())
     renderer.close()
+    return frames
+
+
+def render_video(env: StackEnv, result: dict, path: pathlib.Path, episode: int = 0) -> int:
+    """Write one episode of a recorded evaluation to an mp4 at real time; returns the
+    number of frames."""
+    import imageio.v2 as imageio
+
+    frames = render_frames(env, result, episode)
     path.parent.mkdir(parents=True, exist_ok=True)
     with warnings.catch_warnings():  # imageio-ffmpeg forks ffmpeg; harmless here
         warnings.filterwarnings("ignore", message="os.fork")
@@ -206,21 +242,15 @@ def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(EvalArgs, argv, check=_check)
     fields = {f.name for f in dataclasses.fields(EvalArgs)}
     try:
-        env_config = EnvConfig(task=args.task, num_blocks=args.blocks, impl=args.impl)
         sac, agent, trained = load_policy(args.checkpoint or args.run_dir, args.blocks)
+        env = policy_env(sac, args.task, args.blocks, args.episodes, args.impl)
+        if args.video is not None:
+            check_renderer(env)
     except ValueError as error:
         exit_with_error(str(error), fields)
-    env = StackEnv(dataclasses.replace(env_config, max_blocks=sac.num_slots), num_worlds=args.episodes)
-    if args.video is not None:
-        try:
-            check_renderer(env)
-        except ValueError as error:
-            exit_with_error(str(error), fields)
-    key_eval = jax.random.key(args.seed)
     start = time.perf_counter()
     video = args.video is not None
-    evaluate = jax.jit(make_evaluator(env, sac, args.episodes, not args.stochastic, record_video=video))
-    output = jax.device_get(evaluate(agent, key_eval))
+    output = run_episodes(env, sac, agent, args.episodes, args.seed, not args.stochastic, record=video)
     result = summarize(output)
     record = {
         "task": args.task,

@@ -23,7 +23,7 @@ from flax import struct
 
 from stackjax import parallel
 from stackjax.agent import losses
-from stackjax.agent.networks import Networks, make_networks
+from stackjax.agent.networks import Networks, graph_outputs, make_networks
 from stackjax.agent.normalizer import NormalizerState, init_normalizer, normalize, update_normalizer
 from stackjax.config import AgentConfig
 from stackjax.env.stack import ACTION_SIZE, Observation
@@ -97,6 +97,10 @@ class SAC:
     def observe(self, state: SACState, obs: Observation) -> SACState:
         """Add collected observations (every device's) to the normaliser's statistics."""
         return state.replace(normalizer=update_normalizer(state.normalizer, obs, self.axis_name))
+
+    def attention(self, state: SACState, obs: Observation) -> jax.Array:
+        """The ReNN policy's attention of every round [R, ..., K, K] on raw observations."""
+        return graph_outputs(self.networks.actor, state.actor_params, self.normalize(state, obs))[0]
 
     def _rows(self, draw, key: jax.Array, shape: tuple[int, ...]) -> jax.Array:
         return parallel.device_rows(draw, key, shape, self.axis_name)

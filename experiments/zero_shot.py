@@ -1,0 +1,133 @@
+"""Zero-shot generalisation (the paper's Fig. 3): policies trained on towers of N
+blocks, evaluated without further training on taller towers, several towers (2 towers
+from 3 to 5 blocks, 3 from 6 on) and pyramids, up to 9 blocks. A ReNN reads any number
+of blocks; an MLP only as many as it was trained on (those cells stay empty).
+
+  python experiments/zero_shot.py checkpoints/tower4 checkpoints/tower5 checkpoints/tower6 \
+      --episodes 100 --out-dir experiments/results/zero_shot
+
+Writes `zero_shot.csv` (one row per policy and case), `zero_shot.json` (the same, with
+card, versions, date and command) and `zero_shot.png` (a heatmap of success) under --out-dir.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import pathlib
+import sys
+
+import matplotlib
+import numpy as np
+import tyro
+
+matplotlib.use("Agg")  # files only, no display
+import matplotlib.pyplot as plt  # noqa: E402
+
+from stackjax.cli import exit_with_error, parse_or_exit  # noqa: E402
+from stackjax.config import Impl, parse_case  # noqa: E402
+from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize  # noqa: E402
+from stackjax.provenance import device_name, utc_now, versions  # noqa: E402
+
+DEFAULT_CASES = (
+    *(f"tower:{n}" for n in range(2, 10)),
+    *(f"multi_tower:{n}" for n in (4, 6, 9)),
+    *(f"pyramid:{n}" for n in (3, 6, 9)),
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class Args:
+    """Evaluate trained policies zero-shot on other tasks and block counts."""
+
+    checkpoints: tyro.conf.Positional[tuple[pathlib.Path, ...]]
+    """Run dirs or checkpoints of the policies (e.g. one per curriculum stage)."""
+    cases: tuple[str, ...] = DEFAULT_CASES
+    """TASK:BLOCKS cases to evaluate every policy on."""
+    episodes: int = 100
+    """Episodes per policy and case, run in parallel."""
+    seed: int = 0
+    """Random seed of the episodes."""
+    impl: Impl = "jax"
+    """MJX implementation: jax or warp."""
+    out_dir: pathlib.Path = pathlib.Path("experiments/results/zero_shot")
+    """Where the CSV, JSON and PNG go."""
+
+
+def evaluate_grid(args: Args) -> list[dict]:
+    rows = []
+    for checkpoint in args.checkpoints:
+        for case in args.cases:
+            task, blocks = parse_case(case)
+            try:
+                sac, agent, trained = load_policy(checkpoint, blocks)
+            except ValueError as error:
+                if "reads at most" not in str(error):
+                    raise  # a missing or unreadable checkpoint: stop
+                continue  # an MLP asked for more blocks than it has slots: no cell
+            env = policy_env(sac, task, blocks, args.episodes, args.impl)
+            result = summarize(run_episodes(env, sac, agent, args.episodes, args.seed))
+            rows.append({"policy": str(checkpoint), "trained": stage_name(trained), "task": task,
+                         "blocks": blocks, "episodes": args.episodes, **result})  # fmt: skip
+            print(json.dumps(rows[-1]), flush=True)
+    return rows
+
+
+def stage_name(trained: dict) -> str:
+    """What a checkpoint was trained on: its curriculum and final block count."""
+    return f"{trained['curriculum']}-{trained['agent']['arch']}-{trained['blocks']}"
+
+
+def draw(rows: list[dict], cases: tuple[str, ...], policies: list[str], path: pathlib.Path) -> None:
+    """Success heatmap: a row per policy, a column per case; blank where not evaluated."""
+    grid = np.full((len(policies), len(cases)), np.nan)
+    for r in rows:
+        grid[policies.index(r["policy"]), cases.index(f"{r['task']}:{r['blocks']}")] = r["success_rate"]
+    fig, ax = plt.subplots(figsize=(1 + 0.7 * len(cases), 1.5 + 0.5 * len(policies)))
+    image = ax.imshow(grid, vmin=0.0, vmax=1.0, cmap="viridis", aspect="auto")
+    for (i, j), value in np.ndenumerate(grid):
+        if not np.isnan(value):
+            ax.text(j, i, f"{value:.0%}", ha="center", va="center", fontsize=7, color="w" if value < 0.6 else "k")
+    ax.set_xticks(range(len(cases)), [c.replace("multi_tower", "towers").replace(":", " ") for c in cases])
+    ax.set_yticks(range(len(policies)), [pathlib.Path(p).name for p in policies])
+    ax.tick_params(axis="x", labelrotation=45, labelsize=7)
+    ax.tick_params(axis="y", labelsize=7)
+    fig.colorbar(image, ax=ax, label="success")
+    ax.set_title("zero-shot success", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parse_or_exit(Args, argv, check=check)
+    try:
+        rows = evaluate_grid(args)
+    except ValueError as error:
+        exit_with_error(str(error), {"checkpoints", "cases"})
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    fields = ("policy", "trained", "task", "blocks", "episodes", "success_rate", "mean_blocks_placed")
+    with (args.out_dir / "zero_shot.csv").open("w", newline="") as file:
+        writer = csv.DictWriter(file, fields)
+        writer.writeheader()
+        writer.writerows(rows)
+    record = {"rows": rows, "device": device_name(), "date": utc_now(), "versions": versions(),
+              "command": " ".join(["python", *sys.argv])}  # fmt: skip
+    (args.out_dir / "zero_shot.json").write_text(json.dumps(record, indent=1) + "\n")
+    draw(rows, args.cases, [str(c) for c in args.checkpoints], args.out_dir / "zero_shot.png")
+
+
+def check(args: Args) -> None:
+    if not args.checkpoints:
+        raise ValueError("checkpoints: give at least one run dir or checkpoint")
+    for case in args.cases:
+        parse_case(case)
+    if args.episodes < 1:
+        raise ValueError(f"episodes must be positive; got {args.episodes}")
+    if args.out_dir.is_file():
+        raise ValueError(f"out_dir is a file: {args.out_dir}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -1,0 +1,69 @@
+"""Why a stacking episode failed: the failure modes of Li et al., ICRA 2020
+(https://arxiv.org/abs/1912.11032, appendix), told apart from the blocks' positions
+after every step of an evaluation episode (`make_evaluator(..., record=True)`).
+
+Each failed episode gets the first mode that fits, in this order:
+- `off_table_after_stacking`: every block was placed at some step, and later a block
+  left the table;
+- `off_table_during_stacking`: a block left the table before the tower was ever complete;
+- `no_time_after_topple`: the number of placed blocks fell by `TOPPLE_DROP` or more within
+  `TOPPLE_STEPS` steps (the tower came down), and the episode ended below its best;
+- `oscillation_without_progress`: no fall and no topple; the placed count rose and fell
+  `OSCILLATION_CHANGES` times or more in the episode's second half without completing;
+- `other`: none of these (e.g. nothing placed at all).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stackjax.env import scene
+
+MODES = (
+    "off_table_after_stacking",
+    "off_table_during_stacking",
+    "no_time_after_topple",
+    "oscillation_without_progress",
+    "other",
+)
+TOPPLE_DROP = 2  # placed blocks lost at once
+TOPPLE_STEPS = 5  # ... within this many steps
+OSCILLATION_CHANGES = 4  # ups and downs of the placed count in the second half
+
+
+def off_table(block_pos: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """[T] whether any active block lies outside the table top's footprint."""
+    outside = (np.abs(block_pos[..., 0]) > scene.TABLE_HALF[0]) | (np.abs(block_pos[..., 1]) > scene.TABLE_HALF[1])
+    return np.any(outside & mask, axis=-1)
+
+
+def classify(block_pos: np.ndarray, placed: np.ndarray, mask: np.ndarray) -> str:
+    """The failure mode (one of MODES) of one failed episode, from its block positions
+    after each step [T, K, 3], blocks placed after each step [T] and active slots [K]."""
+    n = int(mask.sum())
+    fell = off_table(block_pos, mask)  # [T]
+    complete = placed >= n  # [T]
+    if fell.any():
+        first_fall = int(np.argmax(fell))
+        return "off_table_after_stacking" if complete[:first_fall].any() else "off_table_during_stacking"
+    best_before = np.maximum.accumulate(placed)  # [T]
+    window_best = np.array([placed[max(0, t - TOPPLE_STEPS) : t + 1].max() for t in range(len(placed))])
+    if np.any(window_best - placed >= TOPPLE_DROP) and placed[-1] < best_before[-1]:
+        return "no_time_after_topple"
+    second_half = placed[len(placed) // 2 :]
+    if np.count_nonzero(np.diff(second_half)) >= OSCILLATION_CHANGES:
+        return "oscillation_without_progress"
+    return "other"
+
+
+def failure_modes(result: dict) -> dict[str, int]:
+    """Counts of every mode (and "success") over the episodes of an evaluator's output
+    recorded with `record=True`."""
+    counts = dict.fromkeys(("success", *MODES), 0)
+    block_pos = np.asarray(result["block_pos"])  # [T, E, K, 3]
+    placed = np.asarray(result["placed"])  # [T, E]
+    masks, success = np.asarray(result["masks"]), np.asarray(result["success"])
+    for e in range(success.shape[0]):
+        mode = "success" if success[e] else classify(block_pos[:, e], placed[:, e], masks[e])
+        counts[mode] += 1
+    return counts
