@@ -20,7 +20,7 @@ from train_throughput import measure_training  # same directory
 from stackjax import parallel
 from stackjax.cli import parse_or_exit
 from stackjax.config import ARCHS, IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, TrainConfig
-from stackjax.provenance import device_name, utc_now, versions, write_rows
+from stackjax.provenance import stamp, write_rows
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,7 +56,7 @@ class Args:
 def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
     visible = jax.device_count()
-    common = {"device": device_name(), "date": utc_now(), "versions": versions(), "command": " ".join(sys.argv)}
+    common = stamp()
     rows = []
     for devices in sorted(d for d in set(args.devices) if d <= visible):
         config = TrainConfig(

@@ -26,7 +26,7 @@ from stackjax.cli import parse_or_exit
 from stackjax.config import ARCHS, IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, EnvConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.stack import StackEnv, require_impl
-from stackjax.provenance import device_name, utc_now, versions, write_rows
+from stackjax.provenance import stamp, write_rows
 from stackjax.train import make_train
 
 
@@ -93,7 +93,7 @@ def measure_training(config: TrainConfig, timed_chunks: int, mesh: Mesh | None =
 
 def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
-    common = {"device": device_name(), "date": utc_now(), "versions": versions(), "command": " ".join(sys.argv)}
+    common = stamp()
     rows = []
     for blocks in args.blocks:
         for num_envs in args.num_envs:

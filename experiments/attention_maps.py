@@ -30,7 +30,7 @@ from stackjax.cli import exit_with_error, parse_or_exit  # noqa: E402
 from stackjax.config import MAX_BLOCKS, Impl  # noqa: E402
 from stackjax.env import scene  # noqa: E402
 from stackjax.evaluate import check_renderer, load_policy, policy_env, render_frames, run_episodes  # noqa: E402
-from stackjax.provenance import device_name, utc_now, versions  # noqa: E402
+from stackjax.provenance import stamp  # noqa: E402
 
 
 @dataclasses.dataclass(frozen=True)
@@ -97,10 +97,7 @@ def main(argv: list[str] | None = None) -> None:
         "blocks_placed": int(result["blocks_placed"][episode]),
         "frame_steps": steps,
         "attention_last_round": attention.round(4).tolist(),
-        "device": device_name(),
-        "date": utc_now(),
-        "versions": versions(),
-        "command": " ".join(["python", *sys.argv]),
+        **stamp(),
     }
     (args.out_dir / "attention.json").write_text(json.dumps(record) + "\n")
     print(json.dumps({k: record[k] for k in ("episode", "success", "blocks_placed", "frame_steps")}))

@@ -26,7 +26,7 @@ from stackjax.cli import exit_with_error, parse_or_exit  # noqa: E402
 from stackjax.config import Impl, parse_case  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes  # noqa: E402
 from stackjax.failures import MODES, failure_modes  # noqa: E402
-from stackjax.provenance import device_name, utc_now, versions  # noqa: E402
+from stackjax.provenance import stamp  # noqa: E402
 
 
 @dataclasses.dataclass(frozen=True)
@@ -78,14 +78,7 @@ def main(argv: list[str] | None = None) -> None:
     except ValueError as error:  # no checkpoint, or one that cannot read these blocks
         exit_with_error(str(error), {"checkpoint", "cases"})
     args.out_dir.mkdir(parents=True, exist_ok=True)
-    record = {
-        "checkpoint": str(args.checkpoint),
-        "rows": rows,
-        "device": device_name(),
-        "date": utc_now(),
-        "versions": versions(),
-        "command": " ".join(["python", *sys.argv]),
-    }
+    record = {"checkpoint": str(args.checkpoint), "rows": rows, **stamp()}
     (args.out_dir / "failure_modes.json").write_text(json.dumps(record, indent=1) + "\n")
     with (args.out_dir / "failure_modes.csv").open("w", newline="") as file:
         writer = csv.writer(file)

@@ -28,7 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from stackjax.cli import exit_with_error, parse_or_exit  # noqa: E402
 from stackjax.config import Impl, parse_case  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize  # noqa: E402
-from stackjax.provenance import device_name, utc_now, versions  # noqa: E402
+from stackjax.provenance import stamp  # noqa: E402
 
 DEFAULT_CASES = (
     *(f"tower:{n}" for n in range(2, 10)),
@@ -112,8 +112,7 @@ def main(argv: list[str] | None = None) -> None:
         writer = csv.DictWriter(file, fields)
         writer.writeheader()
         writer.writerows(rows)
-    record = {"rows": rows, "device": device_name(), "date": utc_now(), "versions": versions(),
-              "command": " ".join(["python", *sys.argv])}  # fmt: skip
+    record = {"rows": rows, **stamp()}
     (args.out_dir / "zero_shot.json").write_text(json.dumps(record, indent=1) + "\n")
     draw(rows, args.cases, [str(c) for c in args.checkpoints], args.out_dir / "zero_shot.png")
 

@@ -61,6 +61,17 @@ class RunLogger:
         self._file.close()
 
 
+def require_run_dirs(run_dirs, *files: str) -> None:
+    """ValueError naming the `run_dirs` argument unless every run dir holds metrics.jsonl
+    (and `files`)."""
+    if not run_dirs:
+        raise ValueError("run_dirs: give at least one training run directory")
+    for run_dir in run_dirs:
+        for name in (METRICS_FILE, *files):
+            if not (pathlib.Path(run_dir) / name).is_file():
+                raise ValueError(f"run_dirs: no {name} in {run_dir}")
+
+
 def read_metrics(run_dir: pathlib.Path) -> list[dict]:
     """The records of a run's metrics.jsonl, oldest first."""
     path = pathlib.Path(run_dir) / METRICS_FILE

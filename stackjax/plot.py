@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import tyro  # noqa: E402
 
 from stackjax.cli import parse_or_exit  # noqa: E402
-from stackjax.logger import METRICS_FILE, read_metrics  # noqa: E402
+from stackjax.logger import read_metrics, require_run_dirs  # noqa: E402
 
 
 @dataclasses.dataclass(frozen=True)
@@ -72,9 +72,7 @@ def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
 
 
 def _check(args: PlotArgs) -> None:
-    for run_dir in args.run_dirs:
-        if not (run_dir / METRICS_FILE).is_file():
-            raise ValueError(f"run_dirs: no {METRICS_FILE} in {run_dir}")
+    require_run_dirs(args.run_dirs)
     if args.out.suffix != ".png":
         raise ValueError(f"out must be a .png file; got {args.out}")
 

@@ -6,6 +6,7 @@ import datetime
 import importlib.metadata
 import json
 import pathlib
+import sys
 
 import jax
 
@@ -29,6 +30,16 @@ def device_name() -> str:
 
 def utc_now() -> str:
     return datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")
+
+
+def stamp() -> dict:
+    """Device, date, versions and the command line of this process, for a result file."""
+    return {
+        "device": device_name(),
+        "date": utc_now(),
+        "versions": versions(),
+        "command": " ".join(["python", *sys.argv]),
+    }
 
 
 def write_rows(rows: list[dict], out: pathlib.Path | None) -> None:

@@ -17,7 +17,9 @@ from tests.helpers.reach_train import CHUNK_STEPS, NUM_ENVS, reach_envs, tiny_co
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "experiments"))
 import attention_maps  # noqa: E402
+import curricula  # noqa: E402
 import failure_modes  # noqa: E402
+import table1  # noqa: E402
 import zero_shot  # noqa: E402
 
 
@@ -76,3 +78,61 @@ def test_experiment_scripts_refuse_a_bad_case_with_one_line(script, checkpoint, 
     err = capsys.readouterr().err.strip()
     assert exit.value.code == 2 and err.startswith("error: --cases") and len(err.splitlines()) == 1, err
     assert not (tmp_path / "out").exists()
+
+
+def fake_run(root, name, mp_rounds, seed, evals):
+    """A run dir with config.json and the eval records `evals` [(stage, env_steps, success)]."""
+    run = root / name
+    run.mkdir(parents=True)
+    (run / "config.json").write_text(json.dumps({"seed": seed, "agent": {"mp_rounds": mp_rounds}}))
+    records = [{"kind": "eval", "stage_name": s, "env_steps": e, "eval/success_rate": p} for s, e, p in evals]
+    (run / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    return run
+
+
+def test_table1_averages_each_towers_last_evaluation_over_seeds(tmp_path, capsys):
+    runs = [
+        fake_run(tmp_path, "renn3-seed0", 3, 0, [("tower-3", 10e6, 0.9), ("tower-4", 18e6, 0.5), ("tower-4", 20e6, 0.9),
+                                                 ("tower-5", 30e6, 0.6)]),
+        fake_run(tmp_path, "renn3-seed1", 3, 1, [("tower-4", 24e6, 0.8)]),
+        fake_run(tmp_path, "renn1-seed0", 1, 0, [("tower-4", 40e6, 0.7)]),
+    ]  # fmt: skip
+    out = tmp_path / "out"
+    table1.main([*map(str, runs), "--out-dir", str(out)])
+    table = (out / "table1.md").read_text()
+    assert capsys.readouterr().out == table
+    lines = {line.split(" |")[0].strip("| "): line for line in table.splitlines()}
+    assert lines["paper, 3 rounds"].endswith("| 93 % ± 4 (23.0M) | 84 % ± 6 (27.0M) | 75 % ± 4 (30.0M) |")
+    # tower 4 over two seeds: the stage's last evaluations 0.9 and 0.8, at 20M and 24M
+    assert lines["stackjax, 3 rounds (2 seeds)"].endswith("| 85 % ± 5 (22.0M) | 60 % (30.0M) | not reached |")
+    assert lines["stackjax, 1 round (1 seed)"].endswith("| 70 % (40.0M) | not reached | not reached |")
+    with (out / "table1.csv").open() as file:
+        assert len(list(csv.DictReader(file))) == 4
+
+
+def test_curricula_figure_averages_seeds_of_each_cell(tmp_path):
+    def run(name, curriculum, arch, seed, stacked):
+        path = tmp_path / name
+        path.mkdir()
+        (path / "config.json").write_text(json.dumps({"curriculum": curriculum, "seed": seed, "agent": {"arch": arch}}))
+        rows = [
+            {"kind": "train", "env_steps": 1000 * (i + 1), "train/mean_blocks_placed": b} for i, b in enumerate(stacked)
+        ]
+        (path / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+        return str(path)
+
+    runs = [
+        run("seq-renn-0", "sequential", "renn", 0, [0, 1, 2]),
+        run("seq-renn-1", "sequential", "renn", 1, [0, 1, 4]),
+        run("direct-mlp-0", "direct", "mlp", 0, [0, 0, 0]),
+    ]
+    out = tmp_path / "out"
+    curricula.main([*runs, "--out-dir", str(out)])
+    cells = json.loads((out / "curricula.json").read_text())["cells"]
+    assert cells == {
+        "direct / mlp": {"seeds": 1, "final_mean": 0.0},
+        "sequential / renn": {"seeds": 2, "final_mean": 3.0},
+    }
+    with (out / "curricula.csv").open() as file:
+        assert len(list(csv.DictReader(file))) == 9
+    assert (out / "curricula.png").stat().st_size > 10_000
