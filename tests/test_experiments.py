@@ -19,6 +19,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "experiment
 import attention_maps  # noqa: E402
 import curricula  # noqa: E402
 import failure_modes  # noqa: E402
+import sweep  # noqa: E402
 import table1  # noqa: E402
 import zero_shot  # noqa: E402
 
@@ -136,3 +137,29 @@ def test_curricula_figure_averages_seeds_of_each_cell(tmp_path):
     with (out / "curricula.csv").open() as file:
         assert len(list(csv.DictReader(file))) == 9
     assert (out / "curricula.png").stat().st_size > 10_000
+
+
+def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path):
+    out = tmp_path / "sweep"
+    common = "--preset smoke --blocks 1 --total-steps 400"
+    sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(out),
+                "--runs", "a: --seed 0", "b: --seed 1 --batch-size 32"])  # fmt: skip
+    record = json.loads((out / "sweep.json").read_text())
+    assert [r["name"] for r in record["runs"]] == ["a", "b"]
+    for row in record["runs"]:
+        assert row["returncode"] == 0 and row["env_steps"] == 400 and 0.0 <= row["last_success"] <= 1.0
+    assert (out / "a" / "checkpoints").is_dir() and "| b | `--seed 1 --batch-size 32` | 400 |" in (
+        out / "sweep.md"
+    ).read_text()
+    assert (out / "curves.png").is_file() and (out / "curves.csv").is_file()
+
+
+@pytest.mark.parametrize(
+    ("runs", "needle"), [(["nameless"], "NAME: FLAGS"), (["a: --seed 0", "a: --seed 1"], "differ")]
+)
+def test_sweep_refuses_bad_runs_before_starting_any(runs, needle, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit:
+        sweep.main(["--out-dir", str(tmp_path / "sweep"), "--runs", *runs])
+    err = capsys.readouterr().err.strip()
+    assert exit.value.code == 2 and needle in err and len(err.splitlines()) == 1
+    assert not (tmp_path / "sweep").exists()
