@@ -141,16 +141,15 @@ def test_curricula_figure_averages_seeds_of_each_cell(tmp_path):
 
 def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path):
     out = tmp_path / "sweep"
-    common = "--preset smoke --blocks 1 --total-steps 400"
+    common = "--preset smoke --blocks 1 --total-steps 200"  # one chunk each
     sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(out),
-                "--runs", "a: --seed 0", "b: --seed 1 --batch-size 32"])  # fmt: skip
+                "--runs", "a: --seed 0", "b: --seed 1 --eval-episodes 4"])  # fmt: skip
     record = json.loads((out / "sweep.json").read_text())
     assert [r["name"] for r in record["runs"]] == ["a", "b"]
     for row in record["runs"]:
-        assert row["returncode"] == 0 and row["env_steps"] == 400 and 0.0 <= row["last_success"] <= 1.0
-    assert (out / "a" / "checkpoints").is_dir() and "| b | `--seed 1 --batch-size 32` | 400 |" in (
-        out / "sweep.md"
-    ).read_text()
+        assert row["returncode"] == 0 and row["env_steps"] == 200 and 0.0 <= row["last_success"] <= 1.0
+    assert (out / "a" / "checkpoints").is_dir()
+    assert "| b | `--seed 1 --eval-episodes 4` | 200 |" in (out / "sweep.md").read_text()
     assert (out / "curves.png").is_file() and (out / "curves.csv").is_file()
 
 
