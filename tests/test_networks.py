@@ -110,7 +110,9 @@ def test_mp_rounds_sets_the_number_of_separately_weighted_rounds():
     assert sorted(name for name in graph if name.startswith("round_")) == ["round_0"]
     assert graph_outputs(nets.actor, params, obs)[0].shape == (1, B, K, K)
     three = make_networks(AgentConfig()).actor.init(jax.random.key(1), obs)["params"]["Trunk_0"]["GraphModule_0"]
-    assert not np.allclose(three["round_0"]["query"]["kernel"], three["round_1"]["query"]["kernel"])
+    assert not np.allclose(
+        three["round_0"]["query_key_message"]["kernel"], three["round_1"]["query_key_message"]["kernel"]
+    )
 
 
 def test_renn_weights_read_any_number_of_blocks(renn):

@@ -8,6 +8,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from stackjax.agent import losses
 from stackjax.agent.losses import sample_tanh_gaussian
 from stackjax.agent.sac import SAC
 from stackjax.config import AgentConfig
@@ -88,3 +89,62 @@ def test_critic_regresses_onto_rewards_without_discount():
     state, first = sac.update_many(state, lambda key: data, jax.random.key(2), 1)
     state, last = jax.jit(lambda s: sac.update_many(s, lambda key: data, jax.random.key(3), 150))(state)
     assert float(last["critic_loss"]) < 0.1 * float(first["critic_loss"])
+
+
+def reference_grads(sac: SAC, state, data: Transition, noise_next, noise_now):
+    """The textbook form: three separate losses, each differentiated on its own."""
+    nets, c = sac.networks, sac.config
+    obs, next_obs = sac.normalize(state, data.obs), sac.normalize(state, data.next_obs)
+    alpha = jnp.exp(state.log_alpha)
+
+    def critic_loss(critic_params):
+        mean, log_std = nets.actor.apply(state.actor_params, next_obs)
+        next_action, next_log_prob = sample_tanh_gaussian(mean, log_std, noise_next)
+        next_q = jnp.min(nets.critic.apply(state.target_critic_params, next_obs, next_action), axis=0)
+        target = data.reward + c.discount * (next_q - alpha * next_log_prob)
+        return 0.5 * jnp.mean(jnp.sum((nets.critic.apply(critic_params, obs, data.action) - target) ** 2, axis=0))
+
+    def policy(actor_params):
+        return sample_tanh_gaussian(*nets.actor.apply(actor_params, obs), noise_now)
+
+    def actor_loss(actor_params):
+        action, log_prob = policy(actor_params)
+        return jnp.mean(alpha * log_prob - jnp.min(nets.critic.apply(state.critic_params, obs, action), axis=0))
+
+    log_prob = policy(state.actor_params)[1]
+    alpha_loss = lambda log_alpha: -jnp.mean(log_alpha * (log_prob + c.target_entropy))
+    return (
+        jax.grad(critic_loss)(state.critic_params),
+        jax.grad(actor_loss)(state.actor_params),
+        jax.grad(alpha_loss)(state.log_alpha),
+    )
+
+
+def test_one_backward_pass_gives_each_loss_its_own_gradient():
+    sac = SAC(AgentConfig(**SMALL), K)
+    state = sac.init(jax.random.key(0))
+    # non-trivial normaliser statistics and targets that differ from the critics
+    state = sac.observe(state, random_obs(jax.random.key(5), K, 2, B))
+    state = state.replace(target_critic_params=jax.tree.map(lambda p: 0.9 * p, state.critic_params))
+    data = batch(jax.random.key(1))
+    noise_next, noise_now = jax.random.normal(jax.random.key(3), (2, B, 4))
+    trainable = losses.Trainable(state.actor_params, state.critic_params, state.log_alpha)
+    grads, _ = jax.grad(losses.sac_loss, has_aux=True)(
+        trainable,
+        state.target_critic_params,
+        sac.networks,
+        sac.normalize(state, data.obs),
+        data.action,
+        data.reward,
+        sac.normalize(state, data.next_obs),
+        sac.config.discount,
+        sac.config.target_entropy,
+        noise_next,
+        noise_now,
+    )
+    critic, actor, alpha = reference_grads(sac, state, data, noise_next, noise_now)
+    close = lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-6)
+    jax.tree.map(close, grads.critic_params, critic)
+    jax.tree.map(close, grads.actor_params, actor)
+    close(grads.log_alpha, alpha)
+    assert float(jnp.abs(alpha)) > 0 and all(float(jnp.abs(g).max()) > 0 for g in jax.tree.leaves(actor))

@@ -2,14 +2,19 @@
 automatic temperature, https://arxiv.org/abs/1812.05905) for goal-conditioned
 transitions. Episodes end by truncation only, so every target bootstraps.
 
-Every loss takes parameters first (what `jax.grad` differentiates) and returns
-(loss, metrics).
+`sac_loss` is the critics', actor's and temperature's objectives as one sum, built
+so that the gradient of the sum with respect to each group of parameters is the
+gradient of that group's own loss: whatever another group's loss reads of them goes
+through `stop_gradient`. One gradient then needs one backward pass, and both online
+critic evaluations (on the buffer's action and on the policy's) run as one batched
+network: about a third fewer kernels per update than three separate losses.
 """
 
 from __future__ import annotations
 
 import jax
 import jax.numpy as jnp
+from flax import struct
 
 from stackjax.agent.networks import Networks
 from stackjax.env.stack import Observation
@@ -27,41 +32,57 @@ def sample_tanh_gaussian(mean: jax.Array, log_std: jax.Array, noise: jax.Array) 
     return jnp.tanh(pre_tanh), jnp.sum(gaussian - squash, axis=-1)
 
 
-def alpha_loss(log_alpha, log_prob: jax.Array, target_entropy: float):
-    """Temperature objective: alpha rises while the entropy is below target."""
-    loss = -jnp.mean(log_alpha * jax.lax.stop_gradient(log_prob + target_entropy))
-    return loss, {"alpha_loss": loss}
+@struct.dataclass
+class Trainable:
+    """What one update differentiates."""
+
+    actor_params: dict
+    critic_params: dict  # both critics, leading axis 2
+    log_alpha: jax.Array  # []
 
 
-def critic_loss(
-    critic_params,
+def sac_loss(
+    trainable: Trainable,
     target_critic_params,
-    actor_params,
-    alpha: jax.Array,
     networks: Networks,
     obs: Observation,  # [B, ...] normalised, goal relabelled
-    action: jax.Array,  # [B, 4]
+    action: jax.Array,  # [B, 4] from the buffer
     reward: jax.Array,  # [B]
     next_obs: Observation,  # [B, ...] normalised
     discount: float,
-    noise: jax.Array,  # [B, 4] N(0, 1), for the next action
+    target_entropy: float,
+    noise_next: jax.Array,  # [B, 4] N(0, 1), for the next action
+    noise_now: jax.Array,  # [B, 4] N(0, 1), for the policy's action now
 ):
-    """Mean squared soft Bellman error of both critics against min of the twin targets."""
-    mean, log_std = networks.actor.apply(actor_params, next_obs)
-    next_action, next_log_prob = sample_tanh_gaussian(mean, log_std, noise)
+    """critic + actor + temperature loss, and metrics.
+
+    - critics: mean squared soft Bellman error of both against min of the twin targets;
+    - actor: alpha x log-probability minus min-Q of the policy's action;
+    - temperature: alpha rises while the entropy is below `target_entropy`.
+    """
+    alpha = jnp.exp(jax.lax.stop_gradient(trainable.log_alpha))
+    mean, log_std = networks.actor.apply(trainable.actor_params, next_obs)
+    next_action, next_log_prob = sample_tanh_gaussian(mean, log_std, noise_next)
     next_q = jnp.min(networks.critic.apply(target_critic_params, next_obs, next_action), axis=0)  # [B]
     target = jax.lax.stop_gradient(reward + discount * (next_q - alpha * next_log_prob))
-    q = networks.critic.apply(critic_params, obs, action)  # [2, B]
-    loss = 0.5 * jnp.mean(jnp.sum((q - target) ** 2, axis=0))
-    return loss, {"critic_loss": loss, "q": jnp.mean(q), "target_q": jnp.mean(target)}
 
-
-def actor_loss(actor_params, critic_params, alpha: jax.Array, networks: Networks, obs: Observation, noise: jax.Array):
-    """Maximise min-Q of the policy's action (noise [B, 4] ~ N(0, 1)) plus alpha x
-    entropy. The auxiliary output carries the log-probabilities [B] on to the
-    temperature loss."""
-    mean, log_std = networks.actor.apply(actor_params, obs)
-    action, log_prob = sample_tanh_gaussian(mean, log_std, noise)
-    q = jnp.min(networks.critic.apply(critic_params, obs, action), axis=0)
-    loss = jnp.mean(alpha * log_prob - q)
-    return loss, ({"actor_loss": loss, "entropy": -jnp.mean(log_prob)}, log_prob)
+    mean, log_std = networks.actor.apply(trainable.actor_params, obs)
+    policy_action, log_prob = sample_tanh_gaussian(mean, log_std, noise_now)
+    # Both online evaluations in one batched pass [2 (buffer, policy), 2 (twins), B]. The
+    # policy's pass reads frozen critic weights: the actor's loss moves only the actor.
+    critic_params = jax.tree.map(lambda p: jnp.stack([p, jax.lax.stop_gradient(p)]), trainable.critic_params)
+    q_buffer, q_policy = jax.vmap(networks.critic.apply, in_axes=(0, None, 0))(
+        critic_params, obs, jnp.stack([action, policy_action])
+    )
+    critic_loss = 0.5 * jnp.mean(jnp.sum((q_buffer - target) ** 2, axis=0))
+    actor_loss = jnp.mean(alpha * log_prob - jnp.min(q_policy, axis=0))
+    alpha_loss = -jnp.mean(trainable.log_alpha * jax.lax.stop_gradient(log_prob + target_entropy))
+    metrics = {
+        "critic_loss": critic_loss,
+        "q": jnp.mean(q_buffer),
+        "target_q": jnp.mean(target),
+        "actor_loss": actor_loss,
+        "entropy": -jnp.mean(log_prob),
+        "alpha_loss": alpha_loss,
+    }
+    return critic_loss + actor_loss + alpha_loss, metrics

@@ -62,9 +62,8 @@ class AttentionRound(nn.Module):
 
     @nn.compact
     def __call__(self, x: jax.Array, mask: jax.Array) -> jax.Array:  # x [..., K, D], mask [..., K]
-        query = nn.Dense(self.size, name="query")(x)
-        key = nn.Dense(self.size, name="key")(x)
-        message = nn.Dense(self.size, name="message")(x)
+        # query, key and message as one matmul [..., K, 3 D]
+        query, key, message = jnp.split(nn.Dense(3 * self.size, name="query_key_message")(x), 3, axis=-1)
         scores = jnp.tanh(query[..., :, None, :] + key[..., None, :, :])  # [..., K, K, D]
         logits = nn.Dense(1, use_bias=False, name="score")(scores)[..., 0]  # [..., K, K]
         weights = _masked_softmax(logits, mask[..., None, :])  # row i: attention of node i over j

@@ -122,42 +122,31 @@ class SAC:
     def update(self, state: SACState, batch: Transition, key: jax.Array) -> tuple[SACState, dict]:
         """One gradient step of both critics, the actor and the temperature, then the
         Polyak update of the target critics. All gradients come from the same
-        parameters, so XLA may run them side by side."""
+        parameters, through one backward pass of `losses.sac_loss`."""
         c = self.config
-        networks = self.networks
         obs, next_obs = self.normalize(state, batch.obs), self.normalize(state, batch.next_obs)
-        key_critic, key_actor = jax.random.split(key)
-        alpha = jnp.exp(state.log_alpha)
+        key_next, key_now = jax.random.split(key)
         shape = batch.action.shape  # [B, 4]
-        noise_next, noise_now = (
-            self._rows(jax.random.normal, key_critic, shape),
-            self._rows(jax.random.normal, key_actor, shape),
-        )
-
-        critic_grad_fn = jax.value_and_grad(losses.critic_loss, has_aux=True)
-        (_, critic_metrics), critic_grads = critic_grad_fn(
-            state.critic_params,
+        noise_next = self._rows(jax.random.normal, key_next, shape)
+        noise_now = self._rows(jax.random.normal, key_now, shape)
+        trainable = losses.Trainable(state.actor_params, state.critic_params, state.log_alpha)
+        grad_fn = jax.grad(losses.sac_loss, has_aux=True)
+        grads, metrics = grad_fn(
+            trainable,
             state.target_critic_params,
-            state.actor_params,
-            alpha,
-            networks,
+            self.networks,
             obs,
             batch.action,
             batch.reward,
             next_obs,
             c.discount,
+            c.target_entropy,
             noise_next,
+            noise_now,
         )
-        actor_grad_fn = jax.value_and_grad(losses.actor_loss, has_aux=True)
-        (_, (actor_metrics, log_prob)), actor_grads = actor_grad_fn(
-            state.actor_params, state.critic_params, alpha, networks, obs, noise_now
-        )
-        alpha_grad_fn = jax.value_and_grad(losses.alpha_loss, has_aux=True)
-        (_, alpha_metrics), alpha_grad = alpha_grad_fn(state.log_alpha, log_prob, c.target_entropy)
         # Synchronous data parallelism: every device applies the mean gradient.
-        critic_grads, actor_grads, alpha_grad, critic_metrics, actor_metrics, alpha_metrics = parallel.mean(
-            (critic_grads, actor_grads, alpha_grad, critic_metrics, actor_metrics, alpha_metrics), self.axis_name
-        )
+        grads, metrics = parallel.mean((grads, metrics), self.axis_name)
+        critic_grads, actor_grads, alpha_grad = grads.critic_params, grads.actor_params, grads.log_alpha
 
         critic_updates, critic_opt_state = self._optimizer.update(critic_grads, state.critic_opt_state)
         critic_params = optax.apply_updates(state.critic_params, critic_updates)
@@ -174,11 +163,10 @@ class SAC:
         )
         # A non-finite loss, gradient or new parameter skips the whole update rather
         # than poison the agent; the skip is counted.
-        finite = _all_finite((critic_grads, actor_grads, alpha_grad, critic_metrics, actor_metrics))
-        finite &= params_finite(new_state)
+        finite = _all_finite((grads, metrics)) & params_finite(new_state)
         new_state = jax.tree.map(lambda new, old: jnp.where(finite, new, old), new_state, state)
-        metrics = {**critic_metrics, **actor_metrics, **alpha_metrics, "alpha": alpha}
-        return new_state, metrics | {"skipped_updates": (~finite).astype(jnp.float32)}
+        metrics |= {"alpha": jnp.exp(state.log_alpha), "skipped_updates": (~finite).astype(jnp.float32)}
+        return new_state, metrics
 
     def update_many(
         self, state: SACState, sample: Callable[[jax.Array], Transition], key: jax.Array, num_updates: int
