@@ -24,7 +24,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from stackjax.cli import parse_or_exit
+from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import IMPLS, MAX_BLOCKS, EnvConfig
 from stackjax.env.stack import ACTION_SIZE, StackEnv, require_impl
 from stackjax.provenance import device_name, utc_now, versions, write_rows
@@ -174,16 +174,10 @@ def report(rows: list[dict], out: pathlib.Path | None) -> None:
 
 
 def check(args: Args) -> None:
-    for blocks in args.blocks:
-        if not 1 <= blocks <= MAX_BLOCKS:
-            raise ValueError(f"--blocks must be in 1..{MAX_BLOCKS}; got {blocks}")
-    for name in ("num_envs", "steps", "cpu_envs", "cpu_steps"):
-        values = getattr(args, name)
-        if any(v < 1 for v in np.atleast_1d(values)):
-            raise ValueError(f"--{name.replace('_', '-')} must be positive; got {values}")
+    require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
+    require_positive(args, "num_envs", "steps", "cpu_envs", "cpu_steps")
+    require_one_of("impls", args.impls, IMPLS)
     for impl in args.impls:
-        if impl not in IMPLS:
-            raise ValueError(f"--impls must be among {', '.join(IMPLS)}; got {impl!r}")
         require_impl(impl)
     if args.out is not None and args.out.is_dir():
         raise ValueError(f"--out is a directory: {args.out}")

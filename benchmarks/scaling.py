@@ -18,7 +18,7 @@ import jax
 from train_throughput import measure_training  # same directory
 
 from stackjax import parallel
-from stackjax.cli import parse_or_exit
+from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import ARCHS, IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, TrainConfig
 from stackjax.provenance import stamp, write_rows
 
@@ -104,17 +104,13 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def check(args: Args) -> None:
-    if not 1 <= args.blocks <= MAX_BLOCKS:
-        raise ValueError(f"--blocks must be in 1..{MAX_BLOCKS}; got {args.blocks}")
-    if not args.devices or min(args.devices) < 1:
-        raise ValueError(f"--devices must be positive counts; got {args.devices}")
-    for name in ("envs_per_device", "batch_per_device", "updates_per_step", "chunk_steps", "timed_chunks"):
-        if getattr(args, name) < 1:
-            raise ValueError(f"--{name.replace('_', '-')} must be positive; got {getattr(args, name)}")
-    if args.arch not in ARCHS:
-        raise ValueError(f"--arch must be one of {', '.join(ARCHS)}; got {args.arch!r}")
-    if args.impl not in IMPLS:
-        raise ValueError(f"--impl must be one of {', '.join(IMPLS)}; got {args.impl!r}")
+    require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
+    if not args.devices:
+        raise ValueError("devices: give at least one device count")
+    require_positive(args, "devices", "envs_per_device", "batch_per_device", "updates_per_step", "chunk_steps")
+    require_positive(args, "timed_chunks")
+    require_one_of("arch", args.arch, ARCHS)
+    require_one_of("impl", args.impl, IMPLS)
     need = 2 * args.envs_per_device * STEPS_PER_BLOCK * args.blocks
     if args.capacity_per_device < need:
         raise ValueError(f"--capacity-per-device must hold two episodes per env: >= {need}")

@@ -16,7 +16,7 @@ import pathlib
 import subprocess
 import sys
 
-from stackjax.cli import parse_or_exit
+from stackjax.cli import parse_or_exit, require_one_of, require_positive
 from stackjax.config import IMPLS, parse_case
 from stackjax.provenance import utc_now, write_rows
 
@@ -91,10 +91,8 @@ def main(argv: list[str] | None = None) -> None:
 def check(args: Args) -> None:
     for case in args.cases:
         parse_case(case)
-    if args.impl not in IMPLS:
-        raise ValueError(f"--impl must be one of {', '.join(IMPLS)}; got {args.impl!r}")
-    if args.episodes < 1 or args.workers < 1:
-        raise ValueError("--episodes and --workers must be positive")
+    require_one_of("impl", args.impl, IMPLS)
+    require_positive(args, "episodes", "workers")
 
 
 if __name__ == "__main__":

@@ -16,13 +16,12 @@ import sys
 import time
 
 import jax
-import numpy as np
 from env_throughput import measure_mjx  # same directory: the raw env figure, measured the same way
 from jax.sharding import Mesh
 
 from stackjax import parallel
 from stackjax.agent.sac import SAC
-from stackjax.cli import parse_or_exit
+from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import ARCHS, IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, EnvConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.stack import StackEnv, require_impl
@@ -147,17 +146,11 @@ def report(rows: list[dict], out: pathlib.Path | None) -> None:
 
 
 def check(args: Args) -> None:
-    for blocks in args.blocks:
-        if not 1 <= blocks <= MAX_BLOCKS:
-            raise ValueError(f"--blocks must be in 1..{MAX_BLOCKS}; got {blocks}")
-    for name in ("num_envs", "batch_size", "updates_per_step", "chunk_steps", "timed_chunks", "raw_steps"):
-        if any(v < 1 for v in np.atleast_1d(getattr(args, name))):
-            raise ValueError(f"--{name.replace('_', '-')} must be positive; got {getattr(args, name)}")
-    if args.impl not in IMPLS:
-        raise ValueError(f"--impl must be one of {', '.join(IMPLS)}; got {args.impl!r}")
+    require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
+    require_positive(args, "num_envs", "batch_size", "updates_per_step", "chunk_steps", "timed_chunks", "raw_steps")
+    require_one_of("impl", args.impl, IMPLS)
     require_impl(args.impl)
-    if args.arch not in ARCHS:
-        raise ValueError(f"--arch must be one of {', '.join(ARCHS)}; got {args.arch!r}")
+    require_one_of("arch", args.arch, ARCHS)
     need = 2 * max(args.num_envs) * STEPS_PER_BLOCK * max(args.blocks)
     if args.capacity < need:
         raise ValueError(f"--capacity must hold two episodes per env: >= {need}; got {args.capacity}")

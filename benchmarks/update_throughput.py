@@ -18,10 +18,9 @@ import time
 
 import jax
 import jax.numpy as jnp
-import numpy as np
 
 from stackjax.agent.sac import SAC
-from stackjax.cli import parse_or_exit
+from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import ARCHS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig
 from stackjax.env.stack import ACTION_SIZE, Observation
 from stackjax.her import BufferState, bytes_per_transition, make_her_buffer
@@ -201,15 +200,9 @@ def report(rows: list[dict], out: pathlib.Path | None) -> None:
 
 
 def check(args: Args) -> None:
-    if not 1 <= args.blocks <= MAX_BLOCKS:
-        raise ValueError(f"--blocks must be in 1..{MAX_BLOCKS}; got {args.blocks}")
-    for name in ("batch_sizes", "updates", "num_envs", "capacity", "mp_rounds"):
-        values = getattr(args, name)
-        if any(v < 1 for v in np.atleast_1d(values)):
-            raise ValueError(f"--{name.replace('_', '-')} must be positive; got {values}")
-    for arch in args.archs:
-        if arch not in ARCHS:
-            raise ValueError(f"--archs must be among {', '.join(ARCHS)}; got {arch!r}")
+    require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
+    require_positive(args, "batch_sizes", "updates", "num_envs", "capacity", "mp_rounds")
+    require_one_of("archs", args.archs, ARCHS)
     if args.capacity < 2 * args.num_envs * STEPS_PER_BLOCK * args.blocks:
         raise ValueError(
             f"--capacity must hold 2 episodes per env: >= {2 * args.num_envs * STEPS_PER_BLOCK * args.blocks}"

@@ -26,7 +26,7 @@ import numpy as np
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
-from stackjax.cli import exit_with_error, parse_or_exit  # noqa: E402
+from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, require_not_file, require_positive  # noqa: E402
 from stackjax.config import MAX_BLOCKS, Impl  # noqa: E402
 from stackjax.env import scene  # noqa: E402
 from stackjax.evaluate import check_renderer, load_policy, policy_env, render_frames, run_episodes  # noqa: E402
@@ -125,13 +125,9 @@ def draw(images, attention: np.ndarray, steps: list[int], placed: np.ndarray, pa
 
 
 def check(args: Args) -> None:
-    if not 1 <= args.blocks <= MAX_BLOCKS:
-        raise ValueError(f"blocks must be in 1..{MAX_BLOCKS}; got {args.blocks}")
-    for name in ("episodes", "frames"):
-        if getattr(args, name) < 1:
-            raise ValueError(f"{name} must be positive; got {getattr(args, name)}")
-    if args.out_dir.is_file():
-        raise ValueError(f"out_dir is a file: {args.out_dir}")
+    require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
+    require_positive(args, "episodes", "frames")
+    require_not_file(args.out_dir)
 
 
 if __name__ == "__main__":

@@ -27,7 +27,7 @@ import tyro
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
-from stackjax.cli import parse_or_exit  # noqa: E402
+from stackjax.cli import parse_or_exit, require_not_file  # noqa: E402
 from stackjax.logger import read_metrics, require_run_dirs  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
@@ -99,8 +99,7 @@ def main(argv: list[str] | None = None) -> None:
 
 def check(args: Args) -> None:
     require_run_dirs(args.run_dirs, "config.json")
-    if args.out_dir.is_file():
-        raise ValueError(f"out_dir is a file: {args.out_dir}")
+    require_not_file(args.out_dir)
 
 
 if __name__ == "__main__":

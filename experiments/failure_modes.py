@@ -22,7 +22,7 @@ import matplotlib
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
-from stackjax.cli import exit_with_error, parse_or_exit  # noqa: E402
+from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
 from stackjax.config import Impl, parse_case  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes  # noqa: E402
 from stackjax.failures import MODES, failure_modes  # noqa: E402
@@ -93,10 +93,8 @@ def main(argv: list[str] | None = None) -> None:
 def check(args: Args) -> None:
     for case in args.cases:
         parse_case(case)
-    if args.episodes < 1:
-        raise ValueError(f"episodes must be positive; got {args.episodes}")
-    if args.out_dir.is_file():
-        raise ValueError(f"out_dir is a file: {args.out_dir}")
+    require_positive(args, "episodes")
+    require_not_file(args.out_dir)
 
 
 if __name__ == "__main__":

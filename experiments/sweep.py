@@ -26,7 +26,7 @@ import shlex
 import subprocess
 import sys
 
-from stackjax.cli import parse_or_exit
+from stackjax.cli import parse_or_exit, require_not_file, require_positive
 from stackjax.logger import read_metrics
 from stackjax.plot import plot_runs
 from stackjax.provenance import stamp
@@ -123,10 +123,8 @@ def check(args: Args) -> None:
     names = [parse_run(run)[0] for run in args.runs]
     if len(set(names)) != len(names):
         raise ValueError(f"runs: names must differ; got {names}")
-    if not args.minutes > 0:
-        raise ValueError(f"minutes must be positive; got {args.minutes}")
-    if args.out_dir.is_file():
-        raise ValueError(f"out_dir is a file: {args.out_dir}")
+    require_positive(args, "minutes")
+    require_not_file(args.out_dir)
 
 
 if __name__ == "__main__":

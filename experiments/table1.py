@@ -22,7 +22,7 @@ import sys
 import numpy as np
 import tyro
 
-from stackjax.cli import parse_or_exit
+from stackjax.cli import parse_or_exit, require_not_file
 from stackjax.logger import read_metrics, require_run_dirs
 from stackjax.provenance import stamp
 
@@ -120,8 +120,7 @@ def main(argv: list[str] | None = None) -> None:
 
 def check(args: Args) -> None:
     require_run_dirs(args.run_dirs, "config.json")
-    if args.out_dir.is_file():
-        raise ValueError(f"out_dir is a file: {args.out_dir}")
+    require_not_file(args.out_dir)
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import io
+import pathlib
 import re
 import sys
 from collections.abc import Callable
@@ -70,3 +71,35 @@ def _field_names(cls: Any) -> set[str]:
         if dataclasses.is_dataclass(field.default):
             names |= _field_names(type(field.default))
     return names
+
+
+def _each(value: Any) -> tuple:
+    return tuple(value) if isinstance(value, (tuple, list)) else (value,)
+
+
+def require_positive(args: Any, *names: str) -> None:
+    """ValueError `NAME must be positive` for the first field of `args` in `names` that
+    is not > 0 (for a tuple field: any element)."""
+    for name in names:
+        value = getattr(args, name)
+        if not all(v > 0 for v in _each(value)):
+            raise ValueError(f"{name} must be positive; got {value!r}")
+
+
+def require_in_range(name: str, value: Any, low: int, high: int) -> None:
+    """ValueError unless `value` (or each element of a tuple) is an integer in low..high."""
+    if not all(isinstance(v, int) and low <= v <= high for v in _each(value)):
+        raise ValueError(f"{name} must be an integer in {low}..{high}; got {value!r}")
+
+
+def require_one_of(name: str, value: Any, choices: tuple[str, ...]) -> None:
+    """ValueError unless `value` (or each element of a tuple) is one of `choices`."""
+    for v in _each(value):
+        if v not in choices:
+            raise ValueError(f"{name} must be one of {', '.join(choices)}; got {v!r}")
+
+
+def require_not_file(path: pathlib.Path | None, name: str = "out_dir") -> None:
+    """ValueError if `path`, where a directory is to be written, is an existing file."""
+    if path is not None and pathlib.Path(path).is_file():
+        raise ValueError(f"{name} is a file: {path}")

@@ -13,6 +13,8 @@ from typing import Annotated, Literal
 
 import tyro
 
+from stackjax.cli import require_in_range, require_not_file, require_one_of, require_positive
+
 Task = Literal["pick_and_place", "tower", "multi_tower", "pyramid"]
 Impl = Literal["jax", "warp"]
 
@@ -22,18 +24,6 @@ MIN_BLOCKS, MAX_BLOCKS = 1, 9
 STEPS_PER_BLOCK = 50  # episode length per active block (SPEC section 1)
 # Fewest blocks each task needs to be what its name says.
 TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
-
-
-def _in_range(name: str, value: int, low: int, high: int) -> None:
-    if not (isinstance(value, int) and low <= value <= high):
-        raise ValueError(f"{name} must be an integer in {low}..{high}; got {value!r}")
-
-
-def _positive(config, *names: str) -> None:
-    for name in names:
-        value = getattr(config, name)
-        if not value > 0:
-            raise ValueError(f"{name} must be positive; got {value!r}")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -62,8 +52,8 @@ class PhysicsConfig:
     """Position gain of the Cartesian gripper servos in N/m."""
 
     def __post_init__(self):
-        _positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
-        _positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp")
+        require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
+        require_positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp")
 
     @property
     def control_dt(self) -> float:
@@ -90,13 +80,11 @@ class EnvConfig:
     """Physics parameters of the scene."""
 
     def __post_init__(self):
-        if self.task not in TASKS:
-            raise ValueError(f"task must be one of {', '.join(TASKS)}; got {self.task!r}")
-        if self.impl not in IMPLS:
-            raise ValueError(f"impl must be one of {', '.join(IMPLS)}; got {self.impl!r}")
-        _in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
-        _in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
-        _in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
+        require_one_of("task", self.task, TASKS)
+        require_one_of("impl", self.impl, IMPLS)
+        require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
+        require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
+        require_in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
         need = TASK_MIN_BLOCKS[self.task]
         if self.fewest_active < need:
             raise ValueError(
@@ -172,10 +160,9 @@ class AgentConfig:
     """Normalised inputs are clipped to +-obs_clip."""
 
     def __post_init__(self):
-        if self.arch not in ARCHS:
-            raise ValueError(f"arch must be one of {', '.join(ARCHS)}; got {self.arch!r}")
-        _positive(self, "mp_rounds", "embed_size", "head_size", "mlp_size", "learning_rate")
-        _positive(self, "alpha_learning_rate", "init_alpha", "tau", "obs_clip")
+        require_one_of("arch", self.arch, ARCHS)
+        require_positive(self, "mp_rounds", "embed_size", "head_size", "mlp_size", "learning_rate")
+        require_positive(self, "alpha_learning_rate", "init_alpha", "tau", "obs_clip")
         if not 0.0 <= self.discount < 1.0:
             raise ValueError(f"discount must be in [0, 1); got {self.discount!r}")
         if not 0.0 <= self.random_action_prob <= 1.0:
@@ -194,7 +181,7 @@ class BufferConfig:
     """Fraction of sampled transitions whose goal is relabelled ("future" strategy)."""
 
     def __post_init__(self):
-        _positive(self, "capacity")
+        require_positive(self, "capacity")
         if not 0.0 <= self.her_ratio <= 1.0:
             raise ValueError(f"her_ratio must be in [0, 1]; got {self.her_ratio!r}")
 
@@ -262,21 +249,18 @@ class TrainConfig:
     """The replay buffer."""
 
     def __post_init__(self):
-        _in_range("blocks", self.blocks, MIN_BLOCKS, MAX_BLOCKS)
-        if self.curriculum not in CURRICULA:
-            raise ValueError(f"curriculum must be one of {', '.join(CURRICULA)}; got {self.curriculum!r}")
-        if self.impl not in IMPLS:
-            raise ValueError(f"impl must be one of {', '.join(IMPLS)}; got {self.impl!r}")
-        _positive(self, "num_envs", "batch_size", "updates_per_step", "total_steps", "chunk_steps")
-        _positive(self, "eval_every", "eval_episodes")
+        require_in_range("blocks", self.blocks, MIN_BLOCKS, MAX_BLOCKS)
+        require_one_of("curriculum", self.curriculum, CURRICULA)
+        require_one_of("impl", self.impl, IMPLS)
+        require_positive(self, "num_envs", "batch_size", "updates_per_step", "total_steps", "chunk_steps")
+        require_positive(self, "eval_every", "eval_episodes")
         if self.max_minutes is not None:
-            _positive(self, "max_minutes")
+            require_positive(self, "max_minutes")
         if self.devices is not None:
-            _positive(self, "devices")
+            require_positive(self, "devices")
         if not 0.0 <= self.advance_threshold <= 1.0:
             raise ValueError(f"advance_threshold must be in [0, 1]; got {self.advance_threshold!r}")
-        if self.run_dir is not None and self.run_dir.is_file():
-            raise ValueError(f"run_dir is a file: {self.run_dir}")
+        require_not_file(self.run_dir, "run_dir")
         longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
         if self.buffer.capacity < longest:
             raise ValueError(

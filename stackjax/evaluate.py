@@ -26,7 +26,7 @@ import numpy as np
 
 from stackjax.agent.sac import SAC, SACState
 from stackjax.checkpoint import Checkpointer
-from stackjax.cli import exit_with_error, parse_or_exit
+from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, Task
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.provenance import device_name, utc_now, versions
@@ -228,12 +228,9 @@ class EvalArgs:
 def _check(args: EvalArgs) -> None:
     if (args.checkpoint is None) == (args.run_dir is None):
         raise ValueError("checkpoint: give exactly one of --checkpoint or --run-dir")
-    if not 1 <= args.blocks <= MAX_BLOCKS:
-        raise ValueError(f"blocks must be in 1..{MAX_BLOCKS}; got {args.blocks}")
-    if args.task not in TASKS:
-        raise ValueError(f"task must be one of {', '.join(TASKS)}; got {args.task!r}")
-    if args.episodes < 1:
-        raise ValueError(f"episodes must be positive; got {args.episodes}")
+    require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
+    require_one_of("task", args.task, TASKS)
+    require_positive(args, "episodes")
     if args.video is not None and args.video.suffix != ".mp4":
         raise ValueError(f"video must be an .mp4 file; got {args.video}")
 

@@ -16,7 +16,7 @@ from flax import struct
 
 from stackjax.config import STEPS_PER_BLOCK
 from stackjax.env.reward import compute_reward, is_success
-from stackjax.env.stack import ACTION_SCALE, BLOCK_FEATURES, Observation
+from stackjax.env.stack import ACTION_SCALE, BLOCK_FEATURES, Observation, select
 
 GOAL_LOW = jnp.array([-0.15, -0.15, 0.025])
 GOAL_HIGH = jnp.array([0.15, 0.15, 0.2])
@@ -73,10 +73,9 @@ class PointReach:
         truncated = step_count >= self.max_episode_steps
         key, key_reset = jax.random.split(state.key)
         fresh = self.reset(key_reset)
-        keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(truncated, a, b), new, old)
         return ReachState(
-            position=keep(fresh.position, position),
-            obs=keep(fresh.obs, obs),
+            position=select(truncated, fresh.position, position),
+            obs=select(truncated, fresh.obs, obs),
             final_obs=obs,
             reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
             success=is_success(obs.block_pos, obs.goal, obs.mask),

@@ -170,16 +170,15 @@ class StackEnv:
         data = jax.lax.fori_loop(0, self.config.physics.substeps, lambda _, d: mjx.step(self.mjx_model, d), data)
         obs = self._observe(data, state.obs.goal, state.obs.mask)
         blown_up = _physics_failed(data, obs)
-        obs = jax.tree.map(lambda before, after: jnp.where(blown_up, before, after), state.obs, obs)
+        obs = select(blown_up, state.obs, obs)
         step_count = state.step_count + 1
         truncated = step_count >= STEPS_PER_BLOCK * jnp.sum(state.obs.mask)
         ended = truncated | blown_up
         key, key_reset = jax.random.split(state.key)
         fresh = self.reset(key_reset)
-        keep = lambda new, old: jax.tree.map(lambda a, b: jnp.where(ended, a, b), new, old)
         return State(
             data=_restart_where(ended, fresh.data, data),
-            obs=keep(fresh.obs, obs),
+            obs=select(ended, fresh.obs, obs),
             final_obs=obs,
             reward=compute_reward(obs.block_pos, obs.gripper_pos, obs.goal, obs.mask),
             success=is_success(obs.block_pos, obs.goal, obs.mask),
@@ -239,6 +238,11 @@ def _physics_failed(data, obs: Observation) -> jax.Array:
 # implementation's contact pool (one array for all worlds, not per env) out of the
 # per-env select.
 PHYSICS_STATE_FIELDS = ("time", "qpos", "qvel", "act", "qacc_warmstart", "ctrl")
+
+
+def select(condition: jax.Array, if_true, if_false):
+    """The pytree `if_true` where `condition` [] holds, else `if_false` (an env's auto-reset)."""
+    return jax.tree.map(lambda a, b: jnp.where(condition, a, b), if_true, if_false)
 
 
 def _restart_where(ended: jax.Array, fresh: mjx.Data, data: mjx.Data) -> mjx.Data:
