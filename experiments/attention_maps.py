@@ -30,6 +30,7 @@ from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, requi
 from stackjax.config import MAX_BLOCKS, Impl  # noqa: E402
 from stackjax.env import scene  # noqa: E402
 from stackjax.evaluate import check_renderer, load_policy, policy_env, render_frames, run_episodes  # noqa: E402
+from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
 
@@ -119,9 +120,7 @@ def draw(images, attention: np.ndarray, steps: list[int], placed: np.ndarray, pa
         for tick, color in zip(ax.get_xticklabels() + ax.get_yticklabels(), scene.BLOCK_COLORS[:n] * 2, strict=True):
             tick.set_color(color)
     fig.suptitle(f"last-round attention (row: block attending), {int(placed[-1])} of {n} placed at the end", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 def check(args: Args) -> None:

@@ -29,6 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from stackjax.cli import parse_or_exit, require_not_file  # noqa: E402
 from stackjax.logger import read_metrics, require_run_dirs  # noqa: E402
+from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
 GRID_POINTS = 200  # env-step grid the seeds of a cell are averaged on
@@ -76,9 +77,7 @@ def draw(cells: dict[str, dict], path: pathlib.Path) -> None:
     ax.set(xlabel="env steps", ylabel="blocks stacked per episode", title="curricula x architectures")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def main(argv: list[str] | None = None) -> None:

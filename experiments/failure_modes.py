@@ -26,6 +26,7 @@ from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, requi
 from stackjax.config import Impl, parse_case  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes  # noqa: E402
 from stackjax.failures import MODES, failure_modes  # noqa: E402
+from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
 
@@ -66,9 +67,7 @@ def draw(rows: list[dict], path: pathlib.Path) -> None:
     ax.set_xticklabels([m.replace("_", " ") for m in MODES], rotation=15, fontsize=8)
     ax.set(ylabel="fraction of episodes", title="failure modes")
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -28,6 +28,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
 from stackjax.config import Impl, parse_case  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize  # noqa: E402
+from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
 DEFAULT_CASES = (
@@ -95,9 +96,7 @@ def draw(rows: list[dict], cases: tuple[str, ...], policies: list[str], path: pa
     ax.tick_params(axis="y", labelsize=7)
     fig.colorbar(image, ax=ax, label="success")
     ax.set_title("zero-shot success", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    save_figure(fig, path)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -35,6 +35,14 @@ class PlotArgs:
 CSV_FIELDS = ("run", "stage", "stage_name", "env_steps", "wall_s", "success_rate", "mean_blocks_placed")
 
 
+def save_figure(fig, path: pathlib.Path, dpi: int = 120) -> None:
+    """Lay out, write (making its folder) and close a matplotlib figure."""
+    fig.tight_layout()
+    pathlib.Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
 def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
     fig, (by_steps, by_time) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     rows = []
@@ -61,10 +69,7 @@ def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
     for ax in (by_steps, by_time):
         ax.grid(alpha=0.3)
     by_steps.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
+    save_figure(fig, out)
     with out.with_suffix(".csv").open("w", newline="") as file:
         writer = csv.DictWriter(file, CSV_FIELDS)
         writer.writeheader()
