@@ -28,6 +28,7 @@ from stackjax.agent.sac import SAC, SACState
 from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, Task
+from stackjax.env.goals import has_lifted_goal
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.provenance import device_name, utc_now, versions
 
@@ -41,8 +42,9 @@ def make_evaluator(
     deterministic: bool = True,
     record: bool = False,
 ) -> Callable[[SACState, jax.Array], dict]:
-    """A pure function (agent, key) -> {"success" [E] bool, "blocks_placed" [E]} over
-    one episode in each of `num_episodes` parallel envs. With `record`, also every
+    """A pure function (agent, key) -> {"success" [E] bool, "blocks_placed" [E],
+    "lifted_goal" [E] bool (`has_lifted_goal`)} over one episode in each of
+    `num_episodes` parallel envs. With `record`, also every
     episode's trajectory, for videos, failure modes and attention maps: the
     observation before each step "obs" [T, E, ...] and its joint positions "qpos"
     [T, E, nq] (the start, then after steps 1 .. T - 1: step T auto-resets), the block
@@ -65,6 +67,7 @@ def make_evaluator(
         steps = jax.random.split(key_act, env.max_episode_steps)
         _, (success, placed, trajectory) = jax.lax.scan(body, state, steps)
         result = {"success": success[-1], "blocks_placed": placed[-1]}  # [E], [E]
+        result["lifted_goal"] = has_lifted_goal(state.obs.goal, state.obs.mask)  # [E]
         if record:
             obs, qpos, block_pos = trajectory
             result |= {"obs": obs, "qpos": qpos, "block_pos": block_pos, "placed": placed}
@@ -90,11 +93,16 @@ def run_episodes(
 
 
 def summarize(result: dict) -> dict:
-    """Host-side success rate and mean blocks placed of an evaluator's output."""
-    return {
-        "success_rate": float(np.mean(result["success"])),
-        "mean_blocks_placed": float(np.mean(result["blocks_placed"])),
-    }
+    """Host-side success rate and mean blocks placed of an evaluator's output, and the
+    success rates of its episodes whose goals all rest on the table and of those with a
+    goal above it (each only where there are such episodes): a pick-and-place policy
+    that pushes but cannot yet lift scores 1 and 0."""
+    success, lifted = np.asarray(result["success"]), np.asarray(result["lifted_goal"])
+    summary = {"success_rate": float(np.mean(success)), "mean_blocks_placed": float(np.mean(result["blocks_placed"]))}
+    for name, episodes in (("table_goals", ~lifted), ("lifted_goals", lifted)):
+        if episodes.any():
+            summary[f"success_{name}"] = float(np.mean(success[episodes]))
+    return summary
 
 
 def _no_epsilon(config: AgentConfig) -> AgentConfig:

@@ -14,6 +14,7 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
+from stackjax.evaluate import summarize
 from stackjax.logger import read_metrics
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -78,3 +79,16 @@ def test_plot_draws_the_learning_curve(smoke_run, tmp_path):
         rows = list(csv.DictReader(file))
     assert [int(r["env_steps"]) for r in rows] == [r["env_steps"] for r in evals]
     assert [float(r["success_rate"]) for r in rows] == [r["eval/success_rate"] for r in evals]
+
+
+def test_summary_splits_success_by_whether_a_goal_is_lifted():
+    result = {
+        "success": np.array([True, True, False, True, False]),
+        "blocks_placed": np.array([1, 1, 0, 1, 0]),
+        "lifted_goal": np.array([False, False, True, True, True]),
+    }
+    summary = summarize(result)
+    assert summary["success_rate"] == 0.6 and summary["mean_blocks_placed"] == 0.6
+    assert summary["success_table_goals"] == 1.0 and summary["success_lifted_goals"] == 1 / 3
+    only_lifted = summarize({k: v[2:] for k, v in result.items()})
+    assert "success_table_goals" not in only_lifted and only_lifted["success_lifted_goals"] == 1 / 3

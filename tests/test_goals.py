@@ -60,10 +60,15 @@ def test_tower_stacks_every_block_on_one_base():
 
 def test_pick_and_place_lifts_block_zero_half_the_time():
     goal, _ = sample("pick_and_place", 2, 2)
-    lifted = goal[:, 0, 2] > BLOCK_HALF + 1e-4
+    lifted = goal[:, 0, 2] > BLOCK_HALF + 1e-3
     assert 0.4 < lifted.mean() < 0.6
     assert goal[:, 0, 2].max() <= BLOCK_HALF + goals.AIR_HEIGHT
     np.testing.assert_allclose(goal[:, 1, 2], BLOCK_HALF)  # the second goal is on the table
+    mask = np.ones(goal.shape[:2], bool)
+    np.testing.assert_array_equal(goals.has_lifted_goal(goal, mask), lifted)
+    # a lifted goal in a masked slot does not count; every tower of 2 has one above the table
+    assert not goals.has_lifted_goal(goal, mask & np.array([False, True])).any()
+    assert goals.has_lifted_goal(sample("tower", 2, 2)[0], mask).all()
 
 
 @pytest.mark.parametrize(("n", "towers"), [(3, 2), (5, 2), (6, 3), (9, 3)])

@@ -2,12 +2,12 @@
 automatic temperature, https://arxiv.org/abs/1812.05905) for goal-conditioned
 transitions. Episodes end by truncation only, so every target bootstraps.
 
-`sac_loss` is the critics', actor's and temperature's objectives as one sum, built
-so that the gradient of the sum with respect to each group of parameters is the
-gradient of that group's own loss: whatever another group's loss reads of them goes
-through `stop_gradient`. One gradient then needs one backward pass, and both online
-critic evaluations (on the buffer's action and on the policy's) run as one batched
-network: about a third fewer kernels per update than three separate losses.
+`sac_loss` is the critics', actor's and temperature's objectives as one sum. What
+one group's loss reads of another group's parameters goes through `stop_gradient`, so
+one `jax.grad` of the sum gives every group its own loss's gradient. (Evaluating both
+online critic passes, on the buffer's action and on the policy's, as one batched
+network was 18 % faster at batch 256 but 10 % slower at 4,096 on an H100, where the
+frozen pass's weight gradients are wasted work: benchmarks/results/NOTES.md.)
 """
 
 from __future__ import annotations
@@ -68,12 +68,9 @@ def sac_loss(
 
     mean, log_std = networks.actor.apply(trainable.actor_params, obs)
     policy_action, log_prob = sample_tanh_gaussian(mean, log_std, noise_now)
-    # Both online evaluations in one batched pass [2 (buffer, policy), 2 (twins), B]. The
-    # policy's pass reads frozen critic weights: the actor's loss moves only the actor.
-    critic_params = jax.tree.map(lambda p: jnp.stack([p, jax.lax.stop_gradient(p)]), trainable.critic_params)
-    q_buffer, q_policy = jax.vmap(networks.critic.apply, in_axes=(0, None, 0))(
-        critic_params, obs, jnp.stack([action, policy_action])
-    )
+    q_buffer = networks.critic.apply(trainable.critic_params, obs, action)  # [2, B]
+    # The policy's action is scored by frozen critics: the actor's loss moves only the actor.
+    q_policy = networks.critic.apply(jax.lax.stop_gradient(trainable.critic_params), obs, policy_action)
     critic_loss = 0.5 * jnp.mean(jnp.sum((q_buffer - target) ** 2, axis=0))
     actor_loss = jnp.mean(alpha * log_prob - jnp.min(q_policy, axis=0))
     alpha_loss = -jnp.mean(trainable.log_alpha * jax.lax.stop_gradient(log_prob + target_entropy))

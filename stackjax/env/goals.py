@@ -138,6 +138,12 @@ def sample_goals(task: str, key, num_active, num_slots: int):
     return GOAL_SAMPLERS[task](key, num_active, num_slots)
 
 
+def has_lifted_goal(goal: jax.Array, mask: jax.Array) -> jax.Array:
+    """Whether an episode's goals [..., K, 3] put some active cube above the table (in
+    the air, or on another cube) [...]: the pick-and-place episodes that need a grasp."""
+    return jnp.any(mask & (goal[..., 2] > BLOCK_HALF + 1e-3), axis=-1)
+
+
 def table_goal_count(task: str, num_blocks: int) -> int:
     """Most goals of `task` that can lie on the table itself."""
     if task == "tower":
