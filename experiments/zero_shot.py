@@ -107,8 +107,9 @@ def main(argv: list[str] | None = None) -> None:
         exit_with_error(str(error), {"checkpoints", "cases"})
     args.out_dir.mkdir(parents=True, exist_ok=True)
     fields = ("policy", "trained", "task", "blocks", "episodes", "success_rate", "mean_blocks_placed")
+    fields += ("success_table_goals", "success_lifted_goals")  # empty where a case has no such episodes
     with (args.out_dir / "zero_shot.csv").open("w", newline="") as file:
-        writer = csv.DictWriter(file, fields)
+        writer = csv.DictWriter(file, fields, restval="")
         writer.writeheader()
         writer.writerows(rows)
     record = {"rows": rows, **stamp()}

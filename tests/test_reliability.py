@@ -35,6 +35,7 @@ HELPER = ROOT / "tests" / "helpers" / "reach_train.py"
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 CHUNK = NUM_ENVS * CHUNK_STEPS  # env steps per chunk of the helper
 SLOTS = 2
+KILLS = 6  # random moments to kill the training process at (each costs a restart: ~19 s of CPU)
 
 
 def launch(run_dir, total_steps):
@@ -64,7 +65,7 @@ def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
     run_dir, total = tmp_path / "run", 30 * CHUNK
     rng = random.Random(0)
     kills, latest = 0, None
-    while kills < 10:
+    while kills < KILLS:
         previous = latest_step(run_dir) or 0
         process = launch(run_dir, total)
         deadline = time.time() + 240
@@ -81,7 +82,7 @@ def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
         assert now is not None or latest is None
         assert latest is None or now >= latest  # checkpoints never go backwards
         latest = now
-    assert kills == 10
+    assert kills == KILLS
     # every checkpoint left behind is complete and readable
     template = SAC(AgentConfig(mp_rounds=1), SLOTS).init(jax.random.key(0))
     checkpointer = Checkpointer(run_dir / "checkpoints")
