@@ -105,8 +105,6 @@ def main(argv: list[str] | None = None) -> None:
 
 def check(args: Args) -> None:
     require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
-    if not args.devices:
-        raise ValueError("devices: give at least one device count")
     require_positive(args, "devices", "envs_per_device", "batch_per_device", "updates_per_step", "chunk_steps")
     require_positive(args, "timed_chunks")
     require_one_of("arch", args.arch, ARCHS)

@@ -106,8 +106,9 @@ def main(argv: list[str] | None = None) -> None:
     except ValueError as error:
         exit_with_error(str(error), {"checkpoints", "cases"})
     args.out_dir.mkdir(parents=True, exist_ok=True)
-    fields = ("policy", "trained", "task", "blocks", "episodes", "success_rate", "mean_blocks_placed")
-    fields += ("success_table_goals", "success_lifted_goals")  # empty where a case has no such episodes
+    # both goal-split columns always, blank where a case has no such episodes
+    split = ("success_table_goals", "success_lifted_goals")
+    fields = list(dict.fromkeys([*(key for row in rows for key in row if key not in split), *split]))
     with (args.out_dir / "zero_shot.csv").open("w", newline="") as file:
         writer = csv.DictWriter(file, fields, restval="")
         writer.writeheader()

@@ -73,28 +73,33 @@ def _field_names(cls: Any) -> set[str]:
     return names
 
 
-def _each(value: Any) -> tuple:
-    return tuple(value) if isinstance(value, (tuple, list)) else (value,)
+def _each(name: str, value: Any) -> tuple:
+    """`value` as a tuple of its elements; ValueError for an empty tuple."""
+    if not isinstance(value, (tuple, list)):
+        return (value,)
+    if not value:
+        raise ValueError(f"{name}: give at least one value")
+    return tuple(value)
 
 
 def require_positive(args: Any, *names: str) -> None:
     """ValueError `NAME must be positive` for the first field of `args` in `names` that
-    is not > 0 (for a tuple field: any element)."""
+    is not > 0 (for a tuple field: any element; an empty tuple is refused too)."""
     for name in names:
         value = getattr(args, name)
-        if not all(v > 0 for v in _each(value)):
+        if not all(v > 0 for v in _each(name, value)):
             raise ValueError(f"{name} must be positive; got {value!r}")
 
 
 def require_in_range(name: str, value: Any, low: int, high: int) -> None:
     """ValueError unless `value` (or each element of a tuple) is an integer in low..high."""
-    if not all(isinstance(v, int) and low <= v <= high for v in _each(value)):
+    if not all(isinstance(v, int) and not isinstance(v, bool) and low <= v <= high for v in _each(name, value)):
         raise ValueError(f"{name} must be an integer in {low}..{high}; got {value!r}")
 
 
 def require_one_of(name: str, value: Any, choices: tuple[str, ...]) -> None:
     """ValueError unless `value` (or each element of a tuple) is one of `choices`."""
-    for v in _each(value):
+    for v in _each(name, value):
         if v not in choices:
             raise ValueError(f"{name} must be one of {', '.join(choices)}; got {v!r}")
 

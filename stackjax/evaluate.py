@@ -96,7 +96,8 @@ def summarize(result: dict) -> dict:
     """Host-side success rate and mean blocks placed of an evaluator's output, and the
     success rates of its episodes whose goals all rest on the table and of those with a
     goal above it (each only where there are such episodes): a pick-and-place policy
-    that pushes but cannot yet lift scores 1 and 0."""
+    that pushes but cannot yet lift scores about 1 and 0.1 (air goals lifted by less
+    than the 5 cm tolerance can be pushed to)."""
     success, lifted = np.asarray(result["success"]), np.asarray(result["lifted_goal"])
     summary = {"success_rate": float(np.mean(success)), "mean_blocks_placed": float(np.mean(result["blocks_placed"]))}
     for name, episodes in (("table_goals", ~lifted), ("lifted_goals", lifted)):

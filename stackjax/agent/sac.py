@@ -26,7 +26,7 @@ from stackjax.agent import losses
 from stackjax.agent.networks import Networks, graph_outputs, make_networks
 from stackjax.agent.normalizer import NormalizerState, init_normalizer, normalize, update_normalizer
 from stackjax.config import AgentConfig
-from stackjax.env.stack import ACTION_SIZE, Observation
+from stackjax.env.stack import ACTION_SIZE, Observation, select
 from stackjax.her import Transition
 
 
@@ -164,7 +164,7 @@ class SAC:
         # A non-finite loss, gradient or new parameter skips the whole update rather
         # than poison the agent; the skip is counted.
         finite = _all_finite((grads, metrics)) & params_finite(new_state)
-        new_state = jax.tree.map(lambda new, old: jnp.where(finite, new, old), new_state, state)
+        new_state = select(finite, new_state, state)
         metrics |= {"alpha": jnp.exp(state.log_alpha), "skipped_updates": (~finite).astype(jnp.float32)}
         return new_state, metrics
 

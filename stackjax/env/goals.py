@@ -140,7 +140,8 @@ def sample_goals(task: str, key, num_active, num_slots: int):
 
 def has_lifted_goal(goal: jax.Array, mask: jax.Array) -> jax.Array:
     """Whether an episode's goals [..., K, 3] put some active cube above the table (in
-    the air, or on another cube) [...]: the pick-and-place episodes that need a grasp."""
+    the air, or on another cube) [...]. In pick-and-place, most such goals need a grasp:
+    one lifted by less than the 5 cm tolerance can still be reached by pushing."""
     return jnp.any(mask & (goal[..., 2] > BLOCK_HALF + 1e-3), axis=-1)
 
 

@@ -233,16 +233,17 @@ def _physics_failed(data, obs: Observation) -> jax.Array:
     return ~finite | jnp.any(obs.mask & outside)
 
 
+def select(condition: jax.Array, if_true, if_false):
+    """The pytree `if_true` where `condition` [] holds, else `if_false` (auto-resets,
+    blow-up rollbacks)."""
+    return jax.tree.map(lambda a, b: jnp.where(condition, a, b), if_true, if_false)
+
+
 # The fields of mjx.Data that define the physics state: `mjx.step` recomputes every
 # other one from these. A reset selects only them, which also keeps the warp
 # implementation's contact pool (one array for all worlds, not per env) out of the
 # per-env select.
 PHYSICS_STATE_FIELDS = ("time", "qpos", "qvel", "act", "qacc_warmstart", "ctrl")
-
-
-def select(condition: jax.Array, if_true, if_false):
-    """The pytree `if_true` where `condition` [] holds, else `if_false` (an env's auto-reset)."""
-    return jax.tree.map(lambda a, b: jnp.where(condition, a, b), if_true, if_false)
 
 
 def _restart_where(ended: jax.Array, fresh: mjx.Data, data: mjx.Data) -> mjx.Data:
