@@ -17,7 +17,7 @@ import subprocess
 import sys
 
 from stackjax.cli import parse_or_exit, require_one_of, require_positive
-from stackjax.config import IMPLS, parse_case
+from stackjax.config import IMPLS, parse_cases
 from stackjax.provenance import utc_now, write_rows
 
 DEFAULT_CASES = (
@@ -89,8 +89,7 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def check(args: Args) -> None:
-    for case in args.cases:
-        parse_case(case)
+    parse_cases(args.cases)
     require_one_of("impl", args.impl, IMPLS)
     require_positive(args, "episodes", "workers")
 

@@ -126,7 +126,7 @@ def draw(images, attention: np.ndarray, steps: list[int], placed: np.ndarray, pa
 def check(args: Args) -> None:
     require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
     require_positive(args, "episodes", "frames")
-    require_not_file(args.out_dir)
+    require_not_file("out_dir", args.out_dir)
 
 
 if __name__ == "__main__":

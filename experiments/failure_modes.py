@@ -23,7 +23,7 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
 from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
-from stackjax.config import Impl, parse_case  # noqa: E402
+from stackjax.config import Impl, parse_case, parse_cases  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes  # noqa: E402
 from stackjax.failures import MODES, failure_modes  # noqa: E402
 from stackjax.plot import save_figure  # noqa: E402
@@ -90,10 +90,9 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def check(args: Args) -> None:
-    for case in args.cases:
-        parse_case(case)
+    parse_cases(args.cases)
     require_positive(args, "episodes")
-    require_not_file(args.out_dir)
+    require_not_file("out_dir", args.out_dir)
 
 
 if __name__ == "__main__":

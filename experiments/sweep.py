@@ -124,7 +124,7 @@ def check(args: Args) -> None:
     if len(set(names)) != len(names):
         raise ValueError(f"runs: names must differ; got {names}")
     require_positive(args, "minutes")
-    require_not_file(args.out_dir)
+    require_not_file("out_dir", args.out_dir)
 
 
 if __name__ == "__main__":

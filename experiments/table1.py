@@ -120,7 +120,7 @@ def main(argv: list[str] | None = None) -> None:
 
 def check(args: Args) -> None:
     require_run_dirs(args.run_dirs, "config.json")
-    require_not_file(args.out_dir)
+    require_not_file("out_dir", args.out_dir)
 
 
 if __name__ == "__main__":

@@ -26,7 +26,7 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
 from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
-from stackjax.config import Impl, parse_case  # noqa: E402
+from stackjax.config import Impl, parse_cases  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize  # noqa: E402
 from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
@@ -59,8 +59,7 @@ class Args:
 def evaluate_grid(args: Args) -> list[dict]:
     rows = []
     for checkpoint in args.checkpoints:
-        for case in args.cases:
-            task, blocks = parse_case(case)
+        for task, blocks in parse_cases(args.cases):
             try:
                 sac, agent, trained = load_policy(checkpoint, blocks)
             except ValueError as error:
@@ -121,10 +120,9 @@ def main(argv: list[str] | None = None) -> None:
 def check(args: Args) -> None:
     if not args.checkpoints:
         raise ValueError("checkpoints: give at least one run dir or checkpoint")
-    for case in args.cases:
-        parse_case(case)
+    parse_cases(args.cases)
     require_positive(args, "episodes")
-    require_not_file(args.out_dir)
+    require_not_file("out_dir", args.out_dir)
 
 
 if __name__ == "__main__":

@@ -91,8 +91,9 @@ def require_positive(args: Any, *names: str) -> None:
             raise ValueError(f"{name} must be positive; got {value!r}")
 
 
-def require_in_range(name: str, value: Any, low: int, high: int) -> None:
-    """ValueError unless `value` (or each element of a tuple) is an integer in low..high."""
+def require_in_range(name: str, value: Any, low: int, high: float) -> None:
+    """ValueError unless `value` (or each element of a tuple) is an integer in low..high
+    (`high` may be math.inf)."""
     if not all(isinstance(v, int) and not isinstance(v, bool) and low <= v <= high for v in _each(name, value)):
         raise ValueError(f"{name} must be an integer in {low}..{high}; got {value!r}")
 
@@ -104,7 +105,7 @@ def require_one_of(name: str, value: Any, choices: tuple[str, ...]) -> None:
             raise ValueError(f"{name} must be one of {', '.join(choices)}; got {v!r}")
 
 
-def require_not_file(path: pathlib.Path | None, name: str = "out_dir") -> None:
+def require_not_file(name: str, path: pathlib.Path | None) -> None:
     """ValueError if `path`, where a directory is to be written, is an existing file."""
     if path is not None and pathlib.Path(path).is_file():
         raise ValueError(f"{name} is a file: {path}")

@@ -120,6 +120,11 @@ def parse_case(case: str) -> tuple[str, int]:
     return task, int(blocks)
 
 
+def parse_cases(cases: tuple[str, ...]) -> list[tuple[str, int]]:
+    """(task, blocks) of each TASK:BLOCKS pair, checked by `parse_case`."""
+    return [parse_case(case) for case in cases]
+
+
 Arch = Literal["renn", "mlp"]
 ARCHS: tuple[str, ...] = ("renn", "mlp")
 
@@ -260,7 +265,7 @@ class TrainConfig:
             require_positive(self, "devices")
         if not 0.0 <= self.advance_threshold <= 1.0:
             raise ValueError(f"advance_threshold must be in [0, 1]; got {self.advance_threshold!r}")
-        require_not_file(self.run_dir, "run_dir")
+        require_not_file("run_dir", self.run_dir)
         longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
         if self.buffer.capacity < longest:
             raise ValueError(

@@ -12,13 +12,14 @@ block positions at a uniformly drawn later step of the same episode.
 from __future__ import annotations
 
 import dataclasses
-import numbers
+import math
 from collections.abc import Callable
 
 import jax
 import jax.numpy as jnp
 from flax import struct
 
+from stackjax.cli import require_in_range
 from stackjax.config import BufferConfig
 from stackjax.env.reward import compute_reward
 from stackjax.env.stack import ACTION_SIZE, BLOCK_FEATURES, GOAL_FEATURES, ROBOT_FEATURES, Observation
@@ -92,19 +93,14 @@ def bytes_per_transition(num_slots: int, max_episode_steps: int) -> float:
     return row_bytes / t
 
 
-def _check_positive(**values: int) -> None:
-    for name, value in values.items():
-        # numbers.Integral admits numpy ints; sizes become static Python ints below.
-        if isinstance(value, bool) or not (isinstance(value, numbers.Integral) and value > 0):
-            raise ValueError(f"{name} must be a positive integer; got {value!r}")
-
-
 def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int, num_slots: int) -> HERBuffer:
     """A HER buffer for `num_envs` lockstep envs, episodes of up to `max_episode_steps`
     transitions and `num_slots` (K) block slots. Capacity rounds down to whole episode
     rows per env; each env needs at least 2 rows (one complete while one is written)."""
-    _check_positive(num_envs=num_envs, max_episode_steps=max_episode_steps, num_slots=num_slots)
-    e, t_max, k = int(num_envs), int(max_episode_steps), int(num_slots)
+    require_in_range("num_envs", num_envs, 1, math.inf)
+    require_in_range("max_episode_steps", max_episode_steps, 1, math.inf)
+    require_in_range("num_slots", num_slots, 1, math.inf)
+    e, t_max, k = num_envs, max_episode_steps, num_slots
     rows_per_env = config.capacity // (e * t_max)
     if rows_per_env < 2:
         raise ValueError(
