@@ -62,9 +62,9 @@ def run_case(case: str, episodes: int, seed: int, impl: str) -> dict:
     command += ["--episodes", str(episodes), "--num-envs", str(episodes), "--seed", str(seed), "--json"]
     env = {**os.environ, "XLA_PYTHON_CLIENT_PREALLOCATE": "false"}  # share the GPU
     done = subprocess.run(command, capture_output=True, text=True, env=env)
-    try:
-        result = json.loads(done.stdout)
-    except json.JSONDecodeError:
+    try:  # the JSON is the last line: warp prints its kernel-loading log to stdout before it
+        result = json.loads(done.stdout.strip().splitlines()[-1])
+    except (IndexError, json.JSONDecodeError):
         return {"case": case, "error": (done.stderr or done.stdout).strip().splitlines()[-1:]}
     return {**result, "command": " ".join(["python", *command[1:]])}
 

@@ -1,3 +1,4 @@
+import importlib.util
 import json
 import pathlib
 import subprocess
@@ -93,3 +94,31 @@ def test_scaling_refuses_bad_input(args, needle):
     done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 2
     assert needle in done.stderr and "Traceback" not in done.stderr
+
+
+def load_script(name):
+    spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module  # dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize(
+    ("stdout", "expected"),
+    [
+        ('Module kernel_1 load on device took 1.0 ms\n{"success_rate": 0.5}\n', {"success_rate": 0.5}),
+        ("", None),
+        ("Traceback: boom\n", None),
+    ],
+)
+def test_scripted_success_reads_the_last_stdout_line(monkeypatch, stdout, expected):
+    """Warp prints its kernel log to stdout before the case's JSON line."""
+    scripted_success = load_script("scripted_success")
+    done = subprocess.CompletedProcess([], 0 if expected else 1, stdout=stdout, stderr="")
+    monkeypatch.setattr(scripted_success.subprocess, "run", lambda *a, **k: done)
+    row = scripted_success.run_case("tower:2", episodes=4, seed=0, impl="warp")
+    if expected is None:
+        assert row["case"] == "tower:2" and "error" in row and "success_rate" not in row
+    else:
+        assert row["success_rate"] == expected["success_rate"] and "--impl warp" in row["command"]
