@@ -98,6 +98,12 @@ def require_in_range(name: str, value: Any, low: int, high: float) -> None:
         raise ValueError(f"{name} must be an integer in {low}..{high}; got {value!r}")
 
 
+def require_probability(name: str, value: float) -> None:
+    """ValueError unless `value` is a number in [0, 1]."""
+    if not (isinstance(value, (int, float)) and 0.0 <= value <= 1.0):
+        raise ValueError(f"{name} must be in [0, 1]; got {value!r}")
+
+
 def require_one_of(name: str, value: Any, choices: tuple[str, ...]) -> None:
     """ValueError unless `value` (or each element of a tuple) is one of `choices`."""
     for v in _each(name, value):

@@ -13,7 +13,7 @@ from typing import Annotated, Literal
 
 import tyro
 
-from stackjax.cli import require_in_range, require_not_file, require_one_of, require_positive
+from stackjax.cli import require_in_range, require_not_file, require_one_of, require_positive, require_probability
 
 Task = Literal["pick_and_place", "tower", "multi_tower", "pyramid"]
 Impl = Literal["jax", "warp"]
@@ -76,6 +76,9 @@ class EnvConfig:
     [min_active_blocks, num_blocks] and parks the rest off the table (uniform curriculum)."""
     impl: Impl = "jax"
     """MJX implementation: jax (CPU and GPU) or warp (GPU, needs the mujoco-mjx[warp] extra)."""
+    grasp_start_prob: float = 0.0
+    """Probability that an episode starts with one active cube, picked at random, held
+    in the closed fingers where it lies (HER's pick-and-place exploration aid)."""
     physics: PhysicsConfig = PhysicsConfig()
     """Physics parameters of the scene."""
 
@@ -85,6 +88,7 @@ class EnvConfig:
         require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
         require_in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
+        require_probability("grasp_start_prob", self.grasp_start_prob)
         need = TASK_MIN_BLOCKS[self.task]
         if self.fewest_active < need:
             raise ValueError(
@@ -170,8 +174,7 @@ class AgentConfig:
         require_positive(self, "alpha_learning_rate", "init_alpha", "tau", "obs_clip")
         if not 0.0 <= self.discount < 1.0:
             raise ValueError(f"discount must be in [0, 1); got {self.discount!r}")
-        if not 0.0 <= self.random_action_prob <= 1.0:
-            raise ValueError(f"random_action_prob must be in [0, 1]; got {self.random_action_prob!r}")
+        require_probability("random_action_prob", self.random_action_prob)
         if not self.tau <= 1.0:
             raise ValueError(f"tau must be in (0, 1]; got {self.tau!r}")
 
@@ -187,8 +190,7 @@ class BufferConfig:
 
     def __post_init__(self):
         require_positive(self, "capacity")
-        if not 0.0 <= self.her_ratio <= 1.0:
-            raise ValueError(f"her_ratio must be in [0, 1]; got {self.her_ratio!r}")
+        require_probability("her_ratio", self.her_ratio)
 
 
 Curriculum = Literal["sequential", "uniform", "direct"]
@@ -243,6 +245,9 @@ class TrainConfig:
     """Stop when the final stage's evaluation success reaches --advance-threshold."""
     impl: Impl = "jax"
     """MJX implementation: jax or warp."""
+    grasp_start_prob: float = 0.0
+    """Share of training episodes that start with a random active cube held in the
+    closed fingers (the HER paper's aid for pick-and-place); evaluation never does."""
     progress: bool = True
     """Show a progress bar."""
     preset: Preset | None = None
@@ -263,8 +268,8 @@ class TrainConfig:
             require_positive(self, "max_minutes")
         if self.devices is not None:
             require_positive(self, "devices")
-        if not 0.0 <= self.advance_threshold <= 1.0:
-            raise ValueError(f"advance_threshold must be in [0, 1]; got {self.advance_threshold!r}")
+        require_probability("advance_threshold", self.advance_threshold)
+        require_probability("grasp_start_prob", self.grasp_start_prob)
         require_not_file("run_dir", self.run_dir)
         longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
         if self.buffer.capacity < longest:

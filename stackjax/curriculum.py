@@ -26,13 +26,18 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     direct: tower N from scratch."""
     n = config.blocks
     env = lambda task, blocks, **kw: EnvConfig(task=task, num_blocks=blocks, max_blocks=n, impl=config.impl, **kw)
-    same = lambda name, cfg: Stage(name, cfg, cfg)
+
+    def stage(name, eval_env, **train_only):
+        """Training collects in `eval_env` plus `train_only` and the held starts."""
+        train_env = dataclasses.replace(eval_env, grasp_start_prob=config.grasp_start_prob, **train_only)
+        return Stage(name, train_env, eval_env)
+
     if config.curriculum == "direct":
-        return (same(f"tower-{n}", env("tower", n)),)
+        return (stage(f"tower-{n}", env("tower", n)),)
     if config.curriculum == "uniform":
-        return (Stage(f"uniform-1..{n}", env("tower", n, min_active_blocks=1), env("tower", n)),)
-    stages = [same("pick_and_place-1", env("pick_and_place", 1))]
+        return (stage(f"uniform-1..{n}", env("tower", n), min_active_blocks=1),)
+    stages = [stage("pick_and_place-1", env("pick_and_place", 1))]
     if n >= 2:
-        stages.append(same("pick_and_place-2", env("pick_and_place", 2)))
-        stages += [same(f"tower-{k}", env("tower", k)) for k in range(2, n + 1)]
+        stages.append(stage("pick_and_place-2", env("pick_and_place", 2)))
+        stages += [stage(f"tower-{k}", env("tower", k)) for k in range(2, n + 1)]
     return tuple(stages)

@@ -128,3 +128,47 @@ def test_quat_to_euler_matches_mujoco(euler):
     quat = np.zeros(4)
     mujoco.mju_euler2Quat(quat, np.array(euler), "XYZ")  # extrinsic x, y, z
     np.testing.assert_allclose(quat_to_euler(jnp.asarray(quat)), euler, atol=1e-5)
+
+
+def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper():
+    config = EnvConfig(task="pick_and_place", num_blocks=2, grasp_start_prob=1.0)
+    env = StackEnv(config)
+    state = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.key(7), B))
+    grip, blocks = np.asarray(state.obs.gripper_pos), np.asarray(state.obs.block_pos)
+    held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [B]
+    np.testing.assert_allclose(grip, blocks[np.arange(B), held], atol=1e-6)  # grip site at a cube's centre
+    np.testing.assert_allclose(state.data.qpos[:, 3:5], scene.BLOCK_HALF)  # pads on its faces
+    np.testing.assert_array_equal(state.data.ctrl[:, 3:5], 0.0)  # servos squeezing
+    # Up with the fingers shut for 10 steps (0.4 s): the held cube rises with the gripper,
+    # the other stays on the table.
+    step = jax.jit(jax.vmap(env.step))
+    up_closed = jnp.tile(jnp.array([0.0, 0.0, 1.0, -1.0]), (B, 1))
+    for _ in range(10):
+        state = step(state, up_closed)
+    grip, blocks = np.asarray(state.obs.gripper_pos), np.asarray(state.obs.block_pos)
+    lifted = blocks[np.arange(B), held]
+    assert (lifted[:, 2] > 0.15).all(), lifted
+    assert (np.linalg.norm(lifted - grip, axis=-1) < 0.02).all()
+    assert (blocks[np.arange(B), 1 - held][:, 2] < scene.BLOCK_HALF + 0.005).all()
+
+
+def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing():
+    keys = jax.random.split(jax.random.key(8), 256)
+    reset = lambda prob: jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, grasp_start_prob=prob)).reset)
+    plain = jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2)).reset)(keys)
+    chex.assert_trees_all_equal(plain.obs, reset(0.0)(keys).obs)
+    half = reset(0.5)(keys)
+    held = np.asarray(half.data.qpos[:, 3] == scene.BLOCK_HALF)  # [256]
+    assert 0.4 < held.mean() < 0.6, held.mean()
+    np.testing.assert_allclose(half.obs.gripper_pos[~held], np.broadcast_to(scene.GRIPPER_START, ((~held).sum(), 3)))
+    # Either cube can be the held one, and the goals do not depend on the start.
+    grip, blocks = np.asarray(half.obs.gripper_pos), np.asarray(half.obs.block_pos)
+    which = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)[held]
+    assert set(which.tolist()) == {0, 1}
+    np.testing.assert_array_equal(half.obs.goal, plain.obs.goal)
+
+
+@pytest.mark.parametrize("prob", [-0.1, 1.5])
+def test_grasp_start_prob_outside_0_1_is_refused(prob):
+    with pytest.raises(ValueError, match=r"^grasp_start_prob must be in \[0, 1\]"):
+        EnvConfig(grasp_start_prob=prob)

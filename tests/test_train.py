@@ -115,6 +115,18 @@ def test_sequential_stages_carry_the_agent(tmp_path):
     assert abs(alphas[1][0] - alphas[0][-1]) < abs(alphas[1][0] - 1.0)
 
 
+@pytest.mark.parametrize("curriculum", ["sequential", "uniform", "direct"])
+def test_held_starts_are_for_training_only(curriculum):
+    config = TrainConfig(blocks=3, curriculum=curriculum, grasp_start_prob=0.5)
+    for stage in make_stages(config):
+        assert stage.env.grasp_start_prob == 0.5 and stage.eval_env.grasp_start_prob == 0.0
+        assert dataclasses.replace(stage.env, grasp_start_prob=0.0, min_active_blocks=None) == stage.eval_env
+    plain = make_stages(dataclasses.replace(config, grasp_start_prob=0.0))
+    assert all(s.env.grasp_start_prob == 0.0 for s in plain)
+    if curriculum != "uniform":  # without held starts one env trains and evaluates
+        assert all(s.env == s.eval_env for s in plain)
+
+
 def test_resume_continues_from_the_checkpoint(tmp_path):
     chunk = NUM_ENVS * CHUNK_STEPS
     first = train_lib.train(tiny_config(tmp_path / "run", 8 * chunk), make_env=reach_envs)

@@ -123,7 +123,8 @@ class StackEnv:
     # -- episode start ---------------------------------------------------------------
 
     def reset(self, key: jax.Array) -> State:
-        """A new episode: goals from the task's distribution, cubes on the table."""
+        """A new episode: goals from the task's distribution, cubes on the table; with
+        probability `config.grasp_start_prob`, one active cube starts in the closed fingers."""
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
@@ -132,13 +133,21 @@ class StackEnv:
         active = jnp.arange(n) < num_active
         block_pos = jnp.where(active[:, None], start, self._parked)  # [N, 3]
         gripper = jnp.asarray(scene.GRIPPER_START, jnp.float32)
-        fingers = jnp.full(2, scene.FINGER_OPEN)
+        fingers, finger_targets = jnp.full(2, scene.FINGER_OPEN), jnp.full(2, scene.FINGER_OPEN)
+        if self.config.grasp_start_prob > 0:  # static: without it, the keys stay as they were
+            key, key_grasp, key_which = jax.random.split(key, 3)
+            held = jax.random.bernoulli(key_grasp, self.config.grasp_start_prob)
+            which = jax.random.randint(key_which, (), 0, num_active)
+            # Grip site at the cube's centre, pads touching its faces, servos squeezing shut.
+            gripper = jnp.where(held, block_pos[which], gripper)
+            fingers = jnp.where(held, scene.BLOCK_HALF, fingers)
+            finger_targets = jnp.where(held, 0.0, finger_targets)
         quat = jnp.broadcast_to(jnp.array([1.0, 0.0, 0.0, 0.0]), (n, 4))
         qpos = jnp.concatenate([gripper, fingers, jnp.concatenate([block_pos, quat], 1).ravel()])
         data = self._data_template.replace(
             qpos=qpos,
             qvel=jnp.zeros_like(self._data_template.qvel),
-            ctrl=jnp.concatenate([gripper, fingers]),
+            ctrl=jnp.concatenate([gripper, finger_targets]),
         )
         padded_goal = jnp.zeros((k, 3)).at[:n].set(jnp.where(active[:, None], goal, 0.0))
         mask = jnp.arange(k) < num_active
