@@ -122,3 +122,22 @@ def test_scripted_success_reads_the_last_stdout_line(monkeypatch, stdout, expect
         assert row["case"] == "tower:2" and "error" in row and "success_rate" not in row
     else:
         assert row["success_rate"] == expected["success_rate"] and "--impl warp" in row["command"]
+
+
+def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):
+    resting_tower = load_script("resting_tower")
+    out = tmp_path / "rows.json"
+    resting_tower.main(["--blocks", "2", "--seconds", "0.4", "--iterations", "4", "8", "--out", str(out)])
+    rows = json.loads(out.read_text())
+    assert [(r["impl"], r["iterations"]) for r in rows] == [("jax", 4), ("jax", 8)]
+    for row in rows:
+        assert row["finite"] and row["passes"] and row["blocks"] == 2
+        assert 0 <= row["drift_mm"] < 5 and 0 < row["final_sink_mm"] <= row["worst_sink_mm"] < 2
+        assert 0 < row["worst_sink_at_s"] <= 0.4 and row["worlds_differ_mm"] == 0.0  # the CPU is deterministic
+        assert {"date", "versions", "command", "device"} <= set(row)
+
+
+def test_resting_tower_refuses_bad_input():
+    script = ROOT / "benchmarks" / "resting_tower.py"
+    done = subprocess.run([sys.executable, str(script), "--substeps", "0"], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 2 and "substeps" in done.stderr and "Traceback" not in done.stderr

@@ -45,16 +45,6 @@ def env6_rollout(env6):
 TOWER_XY = (0.08, -0.08)
 
 
-def tower_state(env, state):
-    """`state` [B] with the six cubes stacked into a tower at TOWER_XY, at rest."""
-    n = env.num_blocks
-    qpos = np.asarray(state.data.qpos).copy()
-    for i in range(n):
-        start = scene.ROBOT_QPOS + scene.BLOCK_QPOS * i
-        qpos[:, start : start + 7] = [*TOWER_XY, scene.BLOCK_HALF * (2 * i + 1), 1, 0, 0, 0]
-    return state.replace(data=state.data.replace(qpos=jnp.asarray(qpos)))
-
-
 def hold_actions(steps, batch):
     """Zero motion, fingers open: the gripper stays where it is."""
     return jnp.tile(jnp.array([0.0, 0.0, 0.0, 1.0]), (steps, batch, 1))
@@ -62,7 +52,7 @@ def hold_actions(steps, batch):
 
 def test_resting_six_tower_drifts_under_5mm_in_10s(env6, env6_rollout):
     state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(0), 2))
-    state = tower_state(env6, state)
+    state = env6.with_tower(state, TOWER_XY)
     steps = int(round(10.0 / env6.dt))  # 250 control steps = 10 s
     _, (block_pos, _, finite) = env6_rollout(state, hold_actions(steps, 2))
     assert bool(finite.all())

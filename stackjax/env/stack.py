@@ -35,6 +35,7 @@ ACTION_SCALE = 0.05
 # inactive cubes sit at x >= 1 m and are not checked.
 WORKSPACE_XY_LIMIT = 1.0
 WORKSPACE_Z_LIMITS = (-0.5, 2.0)
+IDENTITY_QUAT = (1.0, 0.0, 0.0, 0.0)  # wxyz
 
 
 @struct.dataclass
@@ -142,7 +143,7 @@ class StackEnv:
             gripper = jnp.where(held, block_pos[which], gripper)
             fingers = jnp.where(held, scene.BLOCK_HALF, fingers)
             finger_targets = jnp.where(held, 0.0, finger_targets)
-        quat = jnp.broadcast_to(jnp.array([1.0, 0.0, 0.0, 0.0]), (n, 4))
+        quat = jnp.broadcast_to(jnp.asarray(IDENTITY_QUAT), (n, 4))
         qpos = jnp.concatenate([gripper, fingers, jnp.concatenate([block_pos, quat], 1).ravel()])
         data = self._data_template.replace(
             qpos=qpos,
@@ -163,6 +164,22 @@ class StackEnv:
             step_count=jnp.array(0, jnp.int32),
             key=key,
         )
+
+    def with_tower(self, state: State, xy: tuple[float, float]) -> State:
+        """`state` (batched or not) with every cube stacked upright into one tower at
+        `xy`, each resting on the one below, as physics checks start from it; `obs` is
+        refreshed by the next `step`."""
+        z = scene.BLOCK_HALF * (2 * jnp.arange(self.num_blocks) + 1)  # [N]
+        cubes = jnp.concatenate(
+            [
+                jnp.broadcast_to(jnp.asarray(xy), (self.num_blocks, 2)),
+                z[:, None],
+                jnp.tile(jnp.asarray(IDENTITY_QUAT), (self.num_blocks, 1)),
+            ],
+            axis=1,
+        )  # [N, 7]
+        qpos = state.data.qpos.at[..., scene.ROBOT_QPOS :].set(cubes.ravel())
+        return state.replace(data=state.data.replace(qpos=qpos))
 
     def _sample_num_active(self, key):
         low, high = self.config.fewest_active, self.num_blocks
