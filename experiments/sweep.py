@@ -9,7 +9,10 @@ of a GPU is short, and several small runs learn more from it than one.
       --runs "envs1024-ups16: --num-envs 1024 --updates-per-step 16" \
              "envs2048-ups8: --num-envs 2048 --updates-per-step 8"
 
-Each run's files are in `--out-dir/NAME/` (its log in `train.log`). The sweep writes
+Each run's files are in `--out-dir/NAME/` (its log in `train.log`). With
+`--resume-from RUN_DIR` every run's directory starts as a copy of that run (its
+checkpoints and metrics) and the run goes on from its newest checkpoint with `--resume`:
+several ways to continue one policy, side by side. The sweep writes
 `sweep.json` (each run's flags, env steps, best and last evaluation, with card,
 versions, date and command), `sweep.md` (the same as a table) and `curves.png` /
 `curves.csv` (`stackjax.plot`). Runs sharing a card each get less than a whole GPU:
@@ -23,6 +26,7 @@ import json
 import os
 import pathlib
 import shlex
+import shutil
 import subprocess
 import sys
 
@@ -46,6 +50,9 @@ class Args:
     """Wall-clock of every run (its --max-minutes)."""
     out_dir: pathlib.Path = pathlib.Path("runs/sweep")
     """Parent of the runs' directories, and where the summary goes."""
+    resume_from: pathlib.Path | None = None
+    """A run directory every run continues: each run's directory starts as a copy of it
+    and the run gets --resume (flags that change the agent's shapes are refused)."""
 
 
 def parse_run(run: str) -> tuple[str, list[str]]:
@@ -58,8 +65,11 @@ def parse_run(run: str) -> tuple[str, list[str]]:
 
 def launch(name: str, flags: list[str], args: Args, count: int) -> subprocess.Popen:
     run_dir = args.out_dir / name
-    run_dir.mkdir(parents=True, exist_ok=True)
     command = [sys.executable, "-m", "stackjax.train", *shlex.split(args.common), *flags]
+    if args.resume_from is not None:
+        shutil.copytree(args.resume_from, run_dir, ignore=shutil.ignore_patterns("tensorboard"))
+        command.append("--resume")
+    run_dir.mkdir(parents=True, exist_ok=True)
     command += ["--max-minutes", str(args.minutes), "--run-dir", str(run_dir), "--no-progress"]
     env = {**os.environ, "XLA_PYTHON_CLIENT_MEM_FRACTION": f"{MEMORY_SHARE / count:.3f}"}
     log = (run_dir / "train.log").open("w")
@@ -125,6 +135,12 @@ def check(args: Args) -> None:
         raise ValueError(f"runs: names must differ; got {names}")
     require_positive(args, "minutes")
     require_not_file("out_dir", args.out_dir)
+    if args.resume_from is not None:
+        if not (args.resume_from / "checkpoints").is_dir():
+            raise ValueError(f"resume_from: no checkpoints in {args.resume_from}")
+        taken = [name for name in names if (args.out_dir / name).exists()]
+        if taken:
+            raise ValueError(f"resume_from copies into new run directories; {args.out_dir / taken[0]} exists")
 
 
 if __name__ == "__main__":

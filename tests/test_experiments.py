@@ -143,7 +143,7 @@ def test_curricula_figure_averages_seeds_of_each_cell(tmp_path):
 
 def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path):
     out = tmp_path / "sweep"
-    common = "--preset smoke --blocks 1 --total-steps 200"  # one chunk each
+    common = "--preset smoke --blocks 1 --total-steps 200 --advance-threshold 1"  # one chunk each, not done
     sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(out),
                 "--runs", "a: --seed 0", "b: --seed 1 --eval-episodes 4"])  # fmt: skip
     record = json.loads((out / "sweep.json").read_text())
@@ -153,6 +153,14 @@ def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path):
     assert (out / "a" / "checkpoints").is_dir()
     assert "| b | `--seed 1 --eval-episodes 4` | 200 |" in (out / "sweep.md").read_text()
     assert (out / "curves.png").is_file() and (out / "curves.csv").is_file()
+    # Both settings of a second sweep continue run a from its 200-step checkpoint.
+    more = tmp_path / "more"
+    sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(more), "--resume-from", str(out / "a"),
+                "--runs", "c: --total-steps 400", "d: --total-steps 400 --random-action-prob 0.3"])  # fmt: skip
+    for row in json.loads((more / "sweep.json").read_text())["runs"]:
+        assert row["returncode"] == 0 and row["env_steps"] == 400
+        assert "resumed from step 200" in (more / row["name"] / "train.log").read_text()
+    assert sorted(int(p.name) for p in (out / "a" / "checkpoints").iterdir()) == [200]  # the source is untouched
 
 
 @pytest.mark.parametrize(
@@ -164,3 +172,10 @@ def test_sweep_refuses_bad_runs_before_starting_any(runs, needle, tmp_path, caps
     err = capsys.readouterr().err.strip()
     assert exit.value.code == 2 and needle in err and len(err.splitlines()) == 1
     assert not (tmp_path / "sweep").exists()
+
+
+def test_sweep_refuses_to_resume_from_a_dir_without_checkpoints(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exit:
+        sweep.main(["--out-dir", str(tmp_path / "sweep"), "--resume-from", str(tmp_path), "--runs", "a: --seed 0"])
+    err = capsys.readouterr().err.strip()
+    assert exit.value.code == 2 and "--resume-from" in err and "no checkpoints" in err and len(err.splitlines()) == 1
