@@ -7,7 +7,8 @@ this script finds which settings keep them, e.g. warp on a GPU.
   python benchmarks/resting_tower.py --impls jax warp --iterations 4 8 16 --substeps 8 16 \
       --out benchmarks/results/resting_tower_h100.json
 
-Each setting keeps the 0.04 s control period: timestep = 0.04 s / substeps.
+Each setting keeps the 0.04 s control period: timestep = 0.04 s / substeps. The
+measure itself is `stackjax.env.fidelity.resting_tower`.
 """
 
 from __future__ import annotations
@@ -17,19 +18,13 @@ import itertools
 import pathlib
 import sys
 
-import jax
-import jax.numpy as jnp
-import numpy as np
-
 from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
-from stackjax.config import IMPLS, MAX_BLOCKS, EnvConfig, PhysicsConfig
-from stackjax.env import scene
+from stackjax.config import IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, EnvConfig, PhysicsConfig
+from stackjax.env.fidelity import resting_tower
 from stackjax.env.stack import StackEnv, require_impl
 from stackjax.provenance import device_name, utc_now, versions, write_rows
 
-CONTROL_PERIOD = 0.04  # s, the original's control step
-TOWER_XY = (0.08, -0.08)
-DRIFT_LIMIT_MM, SINK_LIMIT_MM = 5.0, 2.0  # the bounds of tests/test_physics.py
+CONTROL_PERIOD = PhysicsConfig().control_dt  # s, kept by every setting
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,43 +40,14 @@ class Args:
     ls_iterations: tuple[int, ...] = (8,)
     """Line-search iterations to try."""
     substeps: tuple[int, ...] = (8,)
-    """Physics steps per 0.04 s control step to try."""
+    """Physics steps per control step to try."""
     seconds: float = 10.0
-    """Simulated time of each run."""
+    """Simulated time of each run (at most the episode's 2 s per cube)."""
     worlds: int = 2
     """Towers simulated side by side (identical starts; on a GPU their spread shows
     nondeterminism)."""
     out: pathlib.Path | None = None
     """Write the JSON rows here."""
-
-
-def measure(env: StackEnv, steps: int, worlds: int) -> dict:
-    """Drift and sink figures of `worlds` towers left alone for `steps` control steps,
-    the gripper parked with open fingers."""
-    state = jax.vmap(env.reset)(jax.random.split(jax.random.key(0), worlds))
-    state = env.with_tower(state, TOWER_XY)
-    hold = jnp.tile(jnp.array([0.0, 0.0, 0.0, 1.0]), (worlds, 1))
-
-    def body(state, _):
-        state = jax.vmap(env.step)(state, hold)
-        return state, (state.final_obs.block_pos, jnp.isfinite(state.data.qpos).all())
-
-    _, (block_pos, finite) = jax.jit(lambda s: jax.lax.scan(body, s, length=steps))(state)
-    block_pos = np.asarray(block_pos)[..., : env.num_blocks, :]  # [T, W, N, 3]
-    z = block_pos[..., 2]
-    start = np.array([[*TOWER_XY, scene.BLOCK_HALF * (2 * i + 1)] for i in range(env.num_blocks)])
-    sink = np.concatenate([scene.BLOCK_HALF - z[..., :1], 2 * scene.BLOCK_HALF - np.diff(z, axis=-1)], -1) * 1e3
-    worst = sink.max(axis=(1, 2))  # [T] mm, over worlds and cubes
-    drift = np.linalg.norm(block_pos[-1] - start, axis=-1).max() * 1e3
-    return {
-        "finite": bool(np.asarray(finite).all()),
-        "drift_mm": round(float(drift), 3),
-        "worst_sink_mm": round(float(worst.max()), 3),
-        "worst_sink_at_s": round(float(np.argmax(worst) + 1) * env.dt, 2),
-        "final_sink_mm": round(float(worst[-1]), 3),
-        "worlds_differ_mm": round(float(np.abs(block_pos - block_pos[:, :1]).max() * 1e3), 3),
-        "passes": bool(drift < DRIFT_LIMIT_MM and worst.max() < SINK_LIMIT_MM and np.asarray(finite).all()),
-    }
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -100,7 +66,8 @@ def main(argv: list[str] | None = None) -> None:
         )
         env = StackEnv(EnvConfig(task="tower", num_blocks=args.blocks, impl=impl, physics=physics), args.worlds)
         setting = {"impl": impl, "iterations": iterations, "ls_iterations": ls_iterations, "substeps": substeps}
-        rows.append({**setting, "blocks": args.blocks, **measure(env, steps, args.worlds), "device": device_name()})
+        figures = resting_tower(env, steps, args.worlds)
+        rows.append({**setting, "blocks": args.blocks, **figures, "device": device_name()})
         rows[-1].update(common)
         print(" ".join(f"{k}={v}" for k, v in rows[-1].items() if k not in common), flush=True)
         write_rows(rows, args.out)
@@ -112,6 +79,9 @@ def check(args: Args) -> None:
         require_impl(impl)
     require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
     require_positive(args, "iterations", "ls_iterations", "substeps", "seconds", "worlds")
+    longest = STEPS_PER_BLOCK * args.blocks * CONTROL_PERIOD  # an episode's length: its end resets the tower
+    if args.seconds > longest + 1e-9:
+        raise ValueError(f"seconds must be at most {longest:g} for {args.blocks} blocks; got {args.seconds}")
 
 
 if __name__ == "__main__":

@@ -64,7 +64,9 @@ def run_case(case: str, episodes: int, seed: int, impl: str) -> dict:
     done = subprocess.run(command, capture_output=True, text=True, env=env)
     try:  # the JSON is the last line: warp prints its kernel-loading log to stdout before it
         result = json.loads(done.stdout.strip().splitlines()[-1])
-    except (IndexError, json.JSONDecodeError):
+        if not isinstance(result, dict):
+            raise ValueError("not a JSON object")
+    except (IndexError, ValueError):  # JSONDecodeError is a ValueError
         return {"case": case, "error": (done.stderr or done.stdout).strip().splitlines()[-1:]}
     return {**result, "command": " ".join(["python", *command[1:]])}
 

@@ -36,6 +36,7 @@ from stackjax.plot import plot_runs
 from stackjax.provenance import stamp
 
 MEMORY_SHARE = 0.9  # of the card's memory, split evenly between the runs
+RESUME_FILES = ("metrics.jsonl", "config.json")  # copied with the checkpoints by --resume-from
 
 
 @dataclasses.dataclass(frozen=True)
@@ -51,8 +52,10 @@ class Args:
     out_dir: pathlib.Path = pathlib.Path("runs/sweep")
     """Parent of the runs' directories, and where the summary goes."""
     resume_from: pathlib.Path | None = None
-    """A run directory every run continues: each run's directory starts as a copy of it
-    and the run gets --resume (flags that change the agent's shapes are refused)."""
+    """A run directory every run continues: each run's directory starts with a copy of
+    its checkpoints, metrics and config, and the run gets --resume (flags that change the
+    agent's shapes are refused; the PRNG key comes from the checkpoint, so --seed does not
+    change a resumed run). The table then counts only evaluations after that checkpoint."""
 
 
 def parse_run(run: str) -> tuple[str, list[str]]:
@@ -66,19 +69,28 @@ def parse_run(run: str) -> tuple[str, list[str]]:
 def launch(name: str, flags: list[str], args: Args, count: int) -> subprocess.Popen:
     run_dir = args.out_dir / name
     command = [sys.executable, "-m", "stackjax.train", *shlex.split(args.common), *flags]
-    if args.resume_from is not None:
-        shutil.copytree(args.resume_from, run_dir, ignore=shutil.ignore_patterns("tensorboard"))
-        command.append("--resume")
     run_dir.mkdir(parents=True, exist_ok=True)
+    if args.resume_from is not None:
+        shutil.copytree(args.resume_from / "checkpoints", run_dir / "checkpoints")
+        for name in RESUME_FILES:
+            shutil.copy2(args.resume_from / name, run_dir / name)
+        command.append("--resume")
     command += ["--max-minutes", str(args.minutes), "--run-dir", str(run_dir), "--no-progress"]
     env = {**os.environ, "XLA_PYTHON_CLIENT_MEM_FRACTION": f"{MEMORY_SHARE / count:.3f}"}
     log = (run_dir / "train.log").open("w")
     return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env)
 
 
-def summarise(name: str, flags: list[str], run_dir: pathlib.Path, returncode: int) -> dict:
+def newest_checkpoint(run_dir: pathlib.Path) -> int | None:
+    """Env steps of the newest checkpoint under `run_dir`, None if it has none."""
+    steps = [int(p.name) for p in (run_dir / "checkpoints").glob("*") if p.name.isdigit()]
+    return max(steps, default=None)
+
+
+def summarise(name: str, flags: list[str], run_dir: pathlib.Path, returncode: int, after: int = 0) -> dict:
+    """One table row; only evaluations after env step `after` (where a resume began) count."""
     records = read_metrics(run_dir) if (run_dir / "metrics.jsonl").exists() else []
-    evals = [r for r in records if r["kind"] == "eval"]
+    evals = [r for r in records if r["kind"] == "eval" and r["env_steps"] > after]
     best = max(evals, key=lambda r: r["eval/success_rate"], default=None)
     trains = [r for r in records if r["kind"] == "train"]
     return {
@@ -113,10 +125,16 @@ def main(argv: list[str] | None = None) -> None:
     runs = [parse_run(run) for run in args.runs]
     processes = [launch(name, flags, args, len(runs)) for name, flags in runs]
     codes = [process.wait() for process in processes]
-    rows = [summarise(name, flags, args.out_dir / name, code) for (name, flags), code in zip(runs, codes, strict=True)]
+    after = newest_checkpoint(args.resume_from) if args.resume_from is not None else 0
+    rows = [
+        summarise(name, flags, args.out_dir / name, code, after)
+        for (name, flags), code in zip(runs, codes, strict=True)
+    ]
     table = markdown(rows)
     (args.out_dir / "sweep.md").write_text(table)
     record = {"common": args.common, "minutes": args.minutes, "runs": rows, **stamp()}
+    if args.resume_from is not None:
+        record |= {"resume_from": str(args.resume_from), "resumed_at_env_steps": after}
     (args.out_dir / "sweep.json").write_text(json.dumps(record, indent=1) + "\n")
     with_metrics = tuple(args.out_dir / r["name"] for r in rows if r["env_steps"])
     if with_metrics:
@@ -136,8 +154,12 @@ def check(args: Args) -> None:
     require_positive(args, "minutes")
     require_not_file("out_dir", args.out_dir)
     if args.resume_from is not None:
-        if not (args.resume_from / "checkpoints").is_dir():
-            raise ValueError(f"resume_from: no checkpoints in {args.resume_from}")
+        if newest_checkpoint(args.resume_from) is None or not all(
+            (args.resume_from / f).is_file() for f in RESUME_FILES
+        ):
+            raise ValueError(f"resume_from: no checkpoints, {' or '.join(RESUME_FILES)} in {args.resume_from}")
+        if args.out_dir.resolve().is_relative_to(args.resume_from.resolve()):
+            raise ValueError(f"out_dir must lie outside resume_from ({args.resume_from})")
         taken = [name for name in names if (args.out_dir / name).exists()]
         if taken:
             raise ValueError(f"resume_from copies into new run directories; {args.out_dir / taken[0]} exists")

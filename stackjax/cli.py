@@ -6,6 +6,8 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import io
+import math
+import numbers
 import pathlib
 import re
 import sys
@@ -92,15 +94,20 @@ def require_positive(args: Any, *names: str) -> None:
 
 
 def require_in_range(name: str, value: Any, low: int, high: float) -> None:
-    """ValueError unless `value` (or each element of a tuple) is an integer in low..high
-    (`high` may be math.inf)."""
-    if not all(isinstance(v, int) and not isinstance(v, bool) and low <= v <= high for v in _each(name, value)):
-        raise ValueError(f"{name} must be an integer in {low}..{high}; got {value!r}")
+    """ValueError unless `value` (or each element of a tuple) is an integer (numpy's too)
+    in low..high; `high` may be math.inf."""
+    if not all(_is_integer(v) and low <= v <= high for v in _each(name, value)):
+        bounds = f">= {low}" if high == math.inf else f"in {low}..{high}"
+        raise ValueError(f"{name} must be an integer {bounds}; got {value!r}")
+
+
+def _is_integer(value: Any) -> bool:
+    return isinstance(value, numbers.Integral) and not isinstance(value, bool)
 
 
 def require_probability(name: str, value: float) -> None:
-    """ValueError unless `value` is a number in [0, 1]."""
-    if not (isinstance(value, (int, float)) and 0.0 <= value <= 1.0):
+    """ValueError unless `value` is a real number (numpy's too) in [0, 1]."""
+    if not (isinstance(value, numbers.Real) and not isinstance(value, bool) and 0.0 <= value <= 1.0):
         raise ValueError(f"{name} must be in [0, 1]; got {value!r}")
 
 

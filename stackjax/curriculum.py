@@ -27,10 +27,10 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     n = config.blocks
     env = lambda task, blocks, **kw: EnvConfig(task=task, num_blocks=blocks, max_blocks=n, impl=config.impl, **kw)
 
-    def stage(name, eval_env, **train_only):
-        """Training collects in `eval_env` plus `train_only` and the held starts."""
-        train_env = dataclasses.replace(eval_env, grasp_start_prob=config.grasp_start_prob, **train_only)
-        return Stage(name, train_env, eval_env)
+    def stage(name, base, **train_only):
+        """Evaluation in `base`; training in `base` with `train_only` and the held starts."""
+        train_env = dataclasses.replace(base, grasp_start_prob=config.grasp_start_prob, **train_only)
+        return Stage(name, train_env, base)
 
     if config.curriculum == "direct":
         return (stage(f"tower-{n}", env("tower", n)),)

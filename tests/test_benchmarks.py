@@ -110,6 +110,7 @@ def load_script(name):
         ('Module kernel_1 load on device took 1.0 ms\n{"success_rate": 0.5}\n', {"success_rate": 0.5}),
         ("", None),
         ("Traceback: boom\n", None),
+        ("done\n42\n", None),
     ],
 )
 def test_scripted_success_reads_the_last_stdout_line(monkeypatch, stdout, expected):
@@ -131,13 +132,17 @@ def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):
     rows = json.loads(out.read_text())
     assert [(r["impl"], r["iterations"]) for r in rows] == [("jax", 4), ("jax", 8)]
     for row in rows:
-        assert row["finite"] and row["passes"] and row["blocks"] == 2
+        assert row["stable"] and row["passes"] and row["blocks"] == 2
         assert 0 <= row["drift_mm"] < 5 and 0 < row["final_sink_mm"] <= row["worst_sink_mm"] < 2
         assert 0 < row["worst_sink_at_s"] <= 0.4 and row["worlds_differ_mm"] == 0.0  # the CPU is deterministic
         assert {"date", "versions", "command", "device"} <= set(row)
 
 
-def test_resting_tower_refuses_bad_input():
+@pytest.mark.parametrize(
+    ("args", "needle"), [(["--substeps", "0"], "--substeps"), (["--blocks", "2", "--seconds", "10"], "--seconds")]
+)
+def test_resting_tower_refuses_bad_input(args, needle):
     script = ROOT / "benchmarks" / "resting_tower.py"
-    done = subprocess.run([sys.executable, str(script), "--substeps", "0"], capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 2 and "substeps" in done.stderr and "Traceback" not in done.stderr
+    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 2 and needle in done.stderr and "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1

@@ -150,18 +150,26 @@ def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper():
     assert (lifted[:, 2] > 0.15).all(), lifted
     assert (np.linalg.norm(lifted - grip, axis=-1) < 0.02).all()
     assert (blocks[np.arange(B), 1 - held][:, 2] < scene.BLOCK_HALF + 0.005).all()
+    # With the fingers open from the start, the gripper rises alone: the cube is not stuck to the pads.
+    state = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.key(7), B))
+    for _ in range(10):
+        state = step(state, up_closed.at[:, 3].set(1.0))
+    assert (np.asarray(state.obs.block_pos)[..., 2] < scene.BLOCK_HALF + 0.005).all()
+    assert (np.asarray(state.obs.gripper_pos)[:, 2] > 0.3).all()
 
 
 def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing():
     keys = jax.random.split(jax.random.key(8), 256)
     reset = lambda prob: jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, grasp_start_prob=prob)).reset)
-    plain = jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2)).reset)(keys)
-    chex.assert_trees_all_equal(plain.obs, reset(0.0)(keys).obs)
-    half = reset(0.5)(keys)
+    plain, half = reset(0.0)(keys), reset(0.5)(keys)
     held = np.asarray(half.data.qpos[:, 3] == scene.BLOCK_HALF)  # [256]
     assert 0.4 < held.mean() < 0.6, held.mean()
     np.testing.assert_allclose(half.obs.gripper_pos[~held], np.broadcast_to(scene.GRIPPER_START, ((~held).sum(), 3)))
-    # Either cube can be the held one, and the goals do not depend on the start.
+    # Only the gripper and fingers move: episodes that start free are the plain ones,
+    # and held ones have the same cubes and goals.
+    chex.assert_trees_all_equal(jax.tree.map(lambda x: x[~held], half.obs), jax.tree.map(lambda x: x[~held], plain.obs))
+    np.testing.assert_array_equal(half.obs.block_pos, plain.obs.block_pos)
+    # Either cube can be the held one.
     grip, blocks = np.asarray(half.obs.gripper_pos), np.asarray(half.obs.block_pos)
     which = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)[held]
     assert set(which.tolist()) == {0, 1}

@@ -157,8 +157,11 @@ def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path):
     more = tmp_path / "more"
     sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(more), "--resume-from", str(out / "a"),
                 "--runs", "c: --total-steps 400", "d: --total-steps 400 --random-action-prob 0.3"])  # fmt: skip
-    for row in json.loads((more / "sweep.json").read_text())["runs"]:
+    record = json.loads((more / "sweep.json").read_text())
+    assert record["resumed_at_env_steps"] == 200
+    for row in record["runs"]:
         assert row["returncode"] == 0 and row["env_steps"] == 400
+        assert row["best_at_env_steps"] in (None, 400)  # run a's evaluations before the resume do not count
         assert "resumed from step 200" in (more / row["name"] / "train.log").read_text()
     assert sorted(int(p.name) for p in (out / "a" / "checkpoints").iterdir()) == [200]  # the source is untouched
 

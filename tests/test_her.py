@@ -362,5 +362,5 @@ def test_too_small_a_capacity_names_the_smallest_that_works():
 )
 def test_bad_sizes_raise(num_envs, max_episode_steps, num_slots, name):
     bad = {"num_envs": num_envs, "max_episode_steps": max_episode_steps, "num_slots": num_slots}[name]
-    with pytest.raises(ValueError, match=rf"^{name} must be an integer in 1\.\.inf; got {bad!r}$"):
+    with pytest.raises(ValueError, match=rf"^{name} must be an integer >= 1; got {bad!r}$"):
         make_her_buffer(BufferConfig(capacity=10_000), num_envs, max_episode_steps, num_slots)

@@ -10,6 +10,7 @@ from conftest import make_rollout
 
 from stackjax.config import IMPLS, EnvConfig
 from stackjax.env import scene
+from stackjax.env.fidelity import DRIFT_LIMIT_MM, SINK_LIMIT_MM, resting_tower
 from stackjax.env.reward import DELTA
 from stackjax.env.stack import ACTION_SIZE, StackEnv
 from stackjax.scripted import DONE, expert_step, init_expert
@@ -42,27 +43,13 @@ def env6_rollout(env6):
     return make_rollout(env6)
 
 
-TOWER_XY = (0.08, -0.08)
-
-
-def hold_actions(steps, batch):
-    """Zero motion, fingers open: the gripper stays where it is."""
-    return jnp.tile(jnp.array([0.0, 0.0, 0.0, 1.0]), (steps, batch, 1))
-
-
-def test_resting_six_tower_drifts_under_5mm_in_10s(env6, env6_rollout):
-    state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(0), 2))
-    state = env6.with_tower(state, TOWER_XY)
-    steps = int(round(10.0 / env6.dt))  # 250 control steps = 10 s
-    _, (block_pos, _, finite) = env6_rollout(state, hold_actions(steps, 2))
-    assert bool(finite.all())
-    expected = np.array([[*TOWER_XY, scene.BLOCK_HALF * (2 * i + 1)] for i in range(6)])
-    drift = np.linalg.norm(np.asarray(block_pos[-1]) - expected, axis=-1)  # [B, 6]
-    assert drift.max() < 0.005, f"tower drifted {drift.max() * 1000:.2f} mm"
+def test_resting_six_tower_drifts_under_5mm_and_sinks_under_2mm_in_10s(env6):
+    figures = resting_tower(env6, steps=int(round(10.0 / env6.dt)), worlds=2)  # 250 control steps
+    assert figures["stable"], figures
+    assert figures["drift_mm"] < DRIFT_LIMIT_MM, f"tower drifted {figures['drift_mm']} mm"
     # No cube sinks into the table, nor into the cube below it, by 2 mm at any time.
-    z = np.asarray(block_pos[..., 2])  # [T, B, 6]
-    assert (z[..., 0] > scene.BLOCK_HALF - 0.002).all()
-    assert (np.diff(z, axis=-1) > 2 * scene.BLOCK_HALF - 0.002).all()
+    assert figures["worst_sink_mm"] < SINK_LIMIT_MM, figures
+    assert figures["passes"]
 
 
 def test_random_actions_at_six_blocks_stay_finite_for_1000_steps(env6, env6_rollout):

@@ -121,6 +121,7 @@ def test_held_starts_are_for_training_only(curriculum):
     for stage in make_stages(config):
         assert stage.env.grasp_start_prob == 0.5 and stage.eval_env.grasp_start_prob == 0.0
         assert dataclasses.replace(stage.env, grasp_start_prob=0.0, min_active_blocks=None) == stage.eval_env
+        assert stage.env.fewest_active == (1 if curriculum == "uniform" else stage.env.num_blocks)
     plain = make_stages(dataclasses.replace(config, grasp_start_prob=0.0))
     assert all(s.env.grasp_start_prob == 0.0 for s in plain)
     if curriculum != "uniform":  # without held starts one env trains and evaluates

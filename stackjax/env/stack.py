@@ -166,9 +166,10 @@ class StackEnv:
         )
 
     def with_tower(self, state: State, xy: tuple[float, float]) -> State:
-        """`state` (batched or not) with every cube stacked upright into one tower at
-        `xy`, each resting on the one below, as physics checks start from it; `obs` is
-        refreshed by the next `step`."""
+        """`state` (batched or not) with every cube moved into one upright tower at `xy`,
+        each touching the one below (the start of `stackjax.env.fidelity`'s checks).
+        Only the cubes' qpos changes: their velocities stay as they were (zero after a
+        reset), and `obs` catches up at the next `step`."""
         z = scene.BLOCK_HALF * (2 * jnp.arange(self.num_blocks) + 1)  # [N]
         cubes = jnp.concatenate(
             [

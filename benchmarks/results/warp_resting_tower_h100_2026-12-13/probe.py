@@ -3,7 +3,8 @@ final drift and the worst sink of a cube into the table or into the cube below i
 
 Run as committed here (from the repository root, code of commit 6b186db), on one H100:
   JAX_PLATFORMS=cuda python benchmarks/results/warp_resting_tower_h100_2026-12-13/probe.py OUT.json
-It uses the state and actions of tests/test_physics.py's resting-tower test.
+It uses the state and actions of tests/test_physics.py's resting-tower test as they were
+then, so it runs at commits up to b02a1f8; benchmarks/resting_tower.py supersedes it.
 """
 
 import json
