@@ -72,8 +72,8 @@ def launch(name: str, flags: list[str], args: Args, count: int) -> subprocess.Po
     run_dir.mkdir(parents=True, exist_ok=True)
     if args.resume_from is not None:
         shutil.copytree(args.resume_from / "checkpoints", run_dir / "checkpoints")
-        for name in RESUME_FILES:
-            shutil.copy2(args.resume_from / name, run_dir / name)
+        for file in RESUME_FILES:
+            shutil.copy2(args.resume_from / file, run_dir / file)
         command.append("--resume")
     command += ["--max-minutes", str(args.minutes), "--run-dir", str(run_dir), "--no-progress"]
     env = {**os.environ, "XLA_PYTHON_CLIENT_MEM_FRACTION": f"{MEMORY_SHARE / count:.3f}"}

@@ -17,11 +17,6 @@ DRIFT_LIMIT_MM = 5.0  # over 10 s
 SINK_LIMIT_MM = 2.0  # at any time
 
 
-def tower_positions(num_blocks: int, xy: tuple[float, float] = TOWER_XY) -> np.ndarray:
-    """Centres [N, 3] of N cubes stacked at `xy`, each resting on the one below."""
-    return np.array([[*xy, scene.BLOCK_HALF * (2 * i + 1)] for i in range(num_blocks)])
-
-
 def resting_tower(env: StackEnv, steps: int, worlds: int) -> dict:
     """Figures of `worlds` identical towers of every cube left alone for `steps`
     control steps, the gripper still with open fingers: final drift, worst sink (and
@@ -41,7 +36,7 @@ def resting_tower(env: StackEnv, steps: int, worlds: int) -> dict:
     z = block_pos[..., 2]
     sink = np.concatenate([scene.BLOCK_HALF - z[..., :1], 2 * scene.BLOCK_HALF - np.diff(z, axis=-1)], -1)
     worst = sink.max(axis=(1, 2)) * 1e3  # [T] mm, over worlds and cubes
-    drift = np.linalg.norm(block_pos[-1] - tower_positions(env.num_blocks), axis=-1).max() * 1e3
+    drift = np.linalg.norm(block_pos[-1] - scene.tower_positions(env.num_blocks, TOWER_XY), axis=-1).max() * 1e3
     stable = not bool(np.asarray(blown_up).any())
     return {
         "stable": stable,

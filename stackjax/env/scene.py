@@ -78,6 +78,11 @@ def parked_position(i: int) -> tuple[float, float, float]:
     return (PARK_X + PARK_SPACING * i, 0.0, BLOCK_HALF)
 
 
+def tower_positions(num_blocks: int, xy: tuple[float, float]) -> np.ndarray:
+    """Centres [N, 3] of N upright cubes stacked at `xy`, each resting on the one below."""
+    return np.array([[*xy, BLOCK_HALF * (2 * i + 1)] for i in range(num_blocks)], np.float32)
+
+
 def parked_positions(num_blocks: int) -> np.ndarray:
     return np.array([parked_position(i) for i in range(num_blocks)], np.float32)  # [N, 3]
 

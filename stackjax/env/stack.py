@@ -170,15 +170,8 @@ class StackEnv:
         each touching the one below (the start of `stackjax.env.fidelity`'s checks).
         Only the cubes' qpos changes: their velocities stay as they were (zero after a
         reset), and `obs` catches up at the next `step`."""
-        z = scene.BLOCK_HALF * (2 * jnp.arange(self.num_blocks) + 1)  # [N]
-        cubes = jnp.concatenate(
-            [
-                jnp.broadcast_to(jnp.asarray(xy), (self.num_blocks, 2)),
-                z[:, None],
-                jnp.tile(jnp.asarray(IDENTITY_QUAT), (self.num_blocks, 1)),
-            ],
-            axis=1,
-        )  # [N, 7]
+        centres = jnp.asarray(scene.tower_positions(self.num_blocks, xy))  # [N, 3]
+        cubes = jnp.concatenate([centres, jnp.tile(jnp.asarray(IDENTITY_QUAT), (self.num_blocks, 1))], axis=1)  # [N, 7]
         qpos = state.data.qpos.at[..., scene.ROBOT_QPOS :].set(cubes.ravel())
         return state.replace(data=state.data.replace(qpos=qpos))
 
