@@ -68,12 +68,12 @@ def key_frames(placed: np.ndarray, count: int) -> list[int]:
 def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
     try:
-        sac, agent, _ = load_policy(args.checkpoint, args.blocks)
+        sac, agent, trained = load_policy(args.checkpoint, args.blocks)
         if sac.config.arch != "renn":
             raise ValueError(f"checkpoint: attention maps need a renn policy; got {sac.config.arch}")
     except ValueError as error:
         exit_with_error(str(error), {"checkpoint", "blocks"})
-    env = policy_env(sac, "tower", args.blocks, args.episodes, args.impl)
+    env = policy_env(sac, trained, "tower", args.blocks, args.episodes, args.impl)
     try:
         check_renderer(env)
     except ValueError as error:

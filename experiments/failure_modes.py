@@ -50,8 +50,8 @@ class Args:
 
 def run_case(checkpoint: pathlib.Path, case: str, episodes: int, seed: int, impl: str) -> dict:
     task, blocks = parse_case(case)
-    sac, agent, _ = load_policy(checkpoint, blocks)
-    env = policy_env(sac, task, blocks, episodes, impl)
+    sac, agent, trained = load_policy(checkpoint, blocks)
+    env = policy_env(sac, trained, task, blocks, episodes, impl)
     counts = failure_modes(run_episodes(env, sac, agent, episodes, seed, record=True))
     return {"case": case, "episodes": episodes, "counts": counts}
 

@@ -66,7 +66,7 @@ def evaluate_grid(args: Args) -> list[dict]:
                 if "reads at most" not in str(error):
                     raise  # a missing or unreadable checkpoint: stop
                 continue  # an MLP asked for more blocks than it has slots: no cell
-            env = policy_env(sac, task, blocks, args.episodes, args.impl)
+            env = policy_env(sac, trained, task, blocks, args.episodes, args.impl)
             result = summarize(run_episodes(env, sac, agent, args.episodes, args.seed))
             rows.append({"policy": str(checkpoint), "trained": stage_name(trained), "task": task,
                          "blocks": blocks, "episodes": args.episodes, **result})  # fmt: skip

@@ -50,10 +50,16 @@ class PhysicsConfig:
     """Position gain of each finger servo in N/m; closing squeezes a cube by up to 2.5 cm."""
     gripper_kp: float = 3000.0
     """Position gain of the Cartesian gripper servos in N/m."""
+    finger_ramp: float = 1.0
+    """Half-width of the gripper-action interval, centred on 0, over which both finger
+    targets go from closed to open: 1 spreads it over all of [-1, 1]; a small value makes
+    the gripper a near open/close switch, as the original's is (ctrl = q + a at kp 30000)."""
 
     def __post_init__(self):
         require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
-        require_positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp")
+        require_positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp", "finger_ramp")
+        if not self.finger_ramp <= 1.0:
+            raise ValueError(f"finger_ramp must be in (0, 1]; got {self.finger_ramp!r}")
 
     @property
     def control_dt(self) -> float:
@@ -255,6 +261,8 @@ class TrainConfig:
     device's own."""
     agent: Annotated[AgentConfig, tyro.conf.OmitArgPrefixes] = AgentConfig()
     """The agent."""
+    physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig()
+    """The simulated scene of every stage (evaluation of the checkpoints uses it too)."""
     buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(capacity=10_000_000)
     """The replay buffer."""
 

@@ -25,7 +25,9 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     uniform: towers whose episodes draw 1..N active cubes, evaluated on tower N;
     direct: tower N from scratch."""
     n = config.blocks
-    env = lambda task, blocks, **kw: EnvConfig(task=task, num_blocks=blocks, max_blocks=n, impl=config.impl, **kw)
+    env = lambda task, blocks: EnvConfig(
+        task=task, num_blocks=blocks, max_blocks=n, impl=config.impl, physics=config.physics
+    )
 
     def stage(name, base, **train_only):
         """Evaluation in `base`; training in `base` with `train_only` and the held starts."""

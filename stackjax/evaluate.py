@@ -27,7 +27,7 @@ import numpy as np
 from stackjax.agent.sac import SAC, SACState
 from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, require_one_of, require_positive
-from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, Task
+from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, PhysicsConfig, Task
 from stackjax.env.goals import has_lifted_goal
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.provenance import device_name, utc_now, versions
@@ -77,10 +77,12 @@ def make_evaluator(
     return evaluate
 
 
-def policy_env(sac: SAC, task: str, blocks: int, episodes: int, impl: str = "jax") -> StackEnv:
-    """The scene a loaded policy (`load_policy`) plays `episodes` parallel episodes of
-    `task` with `blocks` cubes in, its observations padded to the policy's slots."""
-    config = EnvConfig(task=task, num_blocks=blocks, max_blocks=sac.num_slots, impl=impl)
+def policy_env(sac: SAC, trained: dict, task: str, blocks: int, episodes: int, impl: str = "jax") -> StackEnv:
+    """The scene a loaded policy (`load_policy`, which also gives its training config
+    `trained`) plays `episodes` parallel episodes of `task` with `blocks` cubes in: the
+    physics it was trained with, its observations padded to the policy's slots."""
+    physics = PhysicsConfig(**trained.get("physics", {}))
+    config = EnvConfig(task=task, num_blocks=blocks, max_blocks=sac.num_slots, impl=impl, physics=physics)
     return StackEnv(config, num_worlds=episodes)
 
 
@@ -249,7 +251,7 @@ def main(argv: list[str] | None = None) -> None:
     fields = {f.name for f in dataclasses.fields(EvalArgs)}
     try:
         sac, agent, trained = load_policy(args.checkpoint or args.run_dir, args.blocks)
-        env = policy_env(sac, args.task, args.blocks, args.episodes, args.impl)
+        env = policy_env(sac, trained, args.task, args.blocks, args.episodes, args.impl)
         if args.video is not None:
             check_renderer(env)
     except ValueError as error:

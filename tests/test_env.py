@@ -4,7 +4,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from stackjax.config import EnvConfig
+from stackjax.config import EnvConfig, PhysicsConfig
 from stackjax.env import scene
 from stackjax.env.reward import compute_reward
 from stackjax.env.stack import (
@@ -128,6 +128,28 @@ def test_quat_to_euler_matches_mujoco(euler):
     quat = np.zeros(4)
     mujoco.mju_euler2Quat(quat, np.array(euler), "XYZ")  # extrinsic x, y, z
     np.testing.assert_allclose(quat_to_euler(jnp.asarray(quat)), euler, atol=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("ramp", "grip_actions", "openings"),
+    [
+        (1.0, [-1.0, -0.5, 0.0, 0.5, 1.0], [0.0, 0.25, 0.5, 0.75, 1.0]),  # linear over [-1, 1]
+        (0.05, [-1.0, -0.05, 0.0, 0.025, 0.05, 0.3], [0.0, 0.0, 0.5, 0.75, 1.0, 1.0]),  # near switch
+    ],
+)
+def test_finger_ramp_maps_the_gripper_action_to_finger_targets(ramp, grip_actions, openings):
+    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=1, physics=PhysicsConfig(finger_ramp=ramp)))
+    ctrl = jnp.concatenate([jnp.asarray(scene.GRIPPER_START), jnp.zeros(2)])
+    for grip_action, opening in zip(grip_actions, openings, strict=True):
+        new = env.apply_action(ctrl, jnp.array([0.0, 0.0, 0.0, grip_action]))
+        np.testing.assert_allclose(new[3:], scene.FINGER_OPEN * opening, atol=1e-7)
+        np.testing.assert_allclose(new[:3], ctrl[:3], atol=1e-7)  # the gripper target stays
+
+
+@pytest.mark.parametrize("ramp", [0.0, -0.1, 1.5])
+def test_finger_ramp_outside_0_1_is_refused(ramp):
+    with pytest.raises(ValueError, match=r"^finger_ramp must be"):
+        PhysicsConfig(finger_ramp=ramp)
 
 
 def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper():

@@ -4,6 +4,7 @@ of its checkpoint (zero-shot on more blocks) with an offscreen video."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import os
 import pathlib
@@ -14,7 +15,9 @@ import imageio.v2 as imageio
 import numpy as np
 import pytest
 
-from stackjax.evaluate import summarize
+from stackjax.agent.sac import SAC
+from stackjax.config import AgentConfig, PhysicsConfig
+from stackjax.evaluate import policy_env, summarize
 from stackjax.logger import read_metrics
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -92,3 +95,12 @@ def test_summary_splits_success_by_whether_a_goal_is_lifted():
     assert summary["success_table_goals"] == 1.0 and summary["success_lifted_goals"] == 1 / 3
     only_lifted = summarize({k: v[2:] for k, v in result.items()})
     assert "success_table_goals" not in only_lifted and only_lifted["success_lifted_goals"] == 1 / 3
+
+
+def test_policy_env_plays_in_the_physics_the_policy_was_trained_with():
+    sac = SAC(AgentConfig(), 2)
+    trained = {"physics": {**dataclasses.asdict(PhysicsConfig()), "finger_ramp": 0.05, "block_mass": 0.3}}
+    env = policy_env(sac, trained, "tower", 2, episodes=3)
+    assert env.config.physics == PhysicsConfig(finger_ramp=0.05, block_mass=0.3)
+    assert env.config.max_blocks == 2 and env.config.task == "tower"
+    assert policy_env(sac, {}, "tower", 2, episodes=3).config.physics == PhysicsConfig()  # runs before it was recorded

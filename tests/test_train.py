@@ -20,7 +20,8 @@ import pytest
 
 from stackjax import train as train_lib
 from stackjax.checkpoint import Checkpointer
-from stackjax.config import AgentConfig, BufferConfig, TrainConfig
+from stackjax.cli import parse_or_exit
+from stackjax.config import AgentConfig, BufferConfig, PhysicsConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.reach import PointReach
 from stackjax.logger import read_metrics
@@ -126,6 +127,14 @@ def test_held_starts_are_for_training_only(curriculum):
     assert all(s.env.grasp_start_prob == 0.0 for s in plain)
     if curriculum != "uniform":  # without held starts one env trains and evaluates
         assert all(s.env == s.eval_env for s in plain)
+
+
+def test_physics_flags_reach_every_stage_and_its_evaluation():
+    physics = PhysicsConfig(finger_ramp=0.05, block_mass=0.3)
+    stages = make_stages(TrainConfig(blocks=3, physics=physics))
+    assert len(stages) == 4 and all(s.env.physics == s.eval_env.physics == physics for s in stages)
+    config = parse_or_exit(TrainConfig, ["--finger-ramp", "0.05", "--block-mass", "0.3"])
+    assert config.physics == physics
 
 
 def test_resume_continues_from_the_checkpoint(tmp_path):

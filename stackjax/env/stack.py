@@ -210,10 +210,12 @@ class StackEnv:
 
     def apply_action(self, ctrl: jax.Array, action: jax.Array) -> jax.Array:
         """New servo targets [5]: the gripper target moves by 0.05 m x action[:3] within
-        the workspace; action[3] in [-1, 1] sets both fingers from closed to open."""
+        the workspace; action[3] sets both fingers from closed to open over
+        [-finger_ramp, finger_ramp]."""
         action = jnp.clip(action, -1.0, 1.0)
         target = ctrl[:3] + ACTION_SCALE * action[:3]
-        fingers = jnp.full(2, 0.5 * scene.FINGER_OPEN * (action[3] + 1.0))
+        opening = jnp.clip(0.5 + action[3] / (2.0 * self.config.physics.finger_ramp), 0.0, 1.0)
+        fingers = jnp.full(2, scene.FINGER_OPEN * opening)
         return jnp.clip(jnp.concatenate([target, fingers]), self._ctrl_low, self._ctrl_high)
 
     # -- observation ---------------------------------------------------------------
