@@ -85,11 +85,16 @@ class EnvConfig:
     grasp_start_prob: float = 0.0
     """Probability that an episode starts with one active cube, picked at random, held
     in the closed fingers where it lies (HER's pick-and-place exploration aid)."""
+    air_height: float = 0.45
+    """Pick-and-place: the highest an air goal is lifted above the table, in m (the
+    original's 0.45; lower values make a curriculum over the lift)."""
     physics: PhysicsConfig = PhysicsConfig()
     """Physics parameters of the scene."""
 
     def __post_init__(self):
         require_one_of("task", self.task, TASKS)
+        if not 0.0 < self.air_height <= 0.45:
+            raise ValueError(f"air_height must be in (0, 0.45]; got {self.air_height!r}")
         require_one_of("impl", self.impl, IMPLS)
         require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
@@ -247,6 +252,13 @@ class TrainConfig:
     advance_threshold: float = 0.8
     """Evaluation success that moves the sequential curriculum to its next stage (and
     ends training in the final stage, with --stop-at-threshold)."""
+    air_heights: tuple[float, ...] = ()
+    """Sequential curriculum: extra pick-and-place stages before the first, one per value,
+    whose air goals rise at most that high (m, increasing, below 0.45), e.g. 0.1 0.25."""
+    advance_patience: int | None = None
+    """Also end a stage that is not the last once this many evaluations in a row have
+    not beaten its best success by 0.05: the paper switched stages by hand "when the
+    policy begins to converge" (None: only --advance-threshold ends a stage)."""
     stop_at_threshold: bool = True
     """Stop when the final stage's evaluation success reaches --advance-threshold."""
     impl: Impl = "jax"
@@ -276,6 +288,15 @@ class TrainConfig:
             require_positive(self, "max_minutes")
         if self.devices is not None:
             require_positive(self, "devices")
+        if self.advance_patience is not None:
+            require_positive(self, "advance_patience")
+        heights = self.air_heights
+        if heights and self.curriculum != "sequential":
+            raise ValueError(
+                f"air_heights: only the sequential curriculum has pick-and-place stages; got {self.curriculum}"
+            )
+        if any(not 0.0 < h < 0.45 for h in heights) or list(heights) != sorted(set(heights)):
+            raise ValueError(f"air_heights must increase within (0, 0.45); got {' '.join(map(str, heights))}")
         require_probability("advance_threshold", self.advance_threshold)
         require_probability("grasp_start_prob", self.grasp_start_prob)
         require_not_file("run_dir", self.run_dir)

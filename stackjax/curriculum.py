@@ -21,12 +21,13 @@ class Stage:
 
 
 def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
-    """sequential: pick-and-place 1 block, 2 blocks, then towers of 2..N;
+    """sequential: pick-and-place 1 block (after a stage per `air_heights`, whose air
+    goals rise at most that high), 2 blocks, then towers of 2..N;
     uniform: towers whose episodes draw 1..N active cubes, evaluated on tower N;
     direct: tower N from scratch."""
     n = config.blocks
-    env = lambda task, blocks: EnvConfig(
-        task=task, num_blocks=blocks, max_blocks=n, impl=config.impl, physics=config.physics
+    env = lambda task, blocks, **kw: EnvConfig(
+        task=task, num_blocks=blocks, max_blocks=n, impl=config.impl, physics=config.physics, **kw
     )
 
     def stage(name, base, **train_only):
@@ -38,7 +39,8 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
         return (stage(f"tower-{n}", env("tower", n)),)
     if config.curriculum == "uniform":
         return (stage(f"uniform-1..{n}", env("tower", n), min_active_blocks=1),)
-    stages = [stage("pick_and_place-1", env("pick_and_place", 1))]
+    lower = [stage(f"pick_and_place-1-air{h:g}", env("pick_and_place", 1, air_height=h)) for h in config.air_heights]
+    stages = [*lower, stage("pick_and_place-1", env("pick_and_place", 1))]
     if n >= 2:
         stages.append(stage("pick_and_place-2", env("pick_and_place", 2)))
         stages += [stage(f"tower-{k}", env("tower", k)) for k in range(2, n + 1)]

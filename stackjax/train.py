@@ -76,8 +76,10 @@ PRESETS: dict[str, TrainConfig] = {
         buffer=BufferConfig(capacity=20_000),
     ),
 }
-# Fields that fix the shapes of what a checkpoint holds: a resume must match them.
-CHECKPOINT_SHAPE_FIELDS = ("blocks", "curriculum")
+PLATEAU_GAIN = 0.05  # success gain that counts as progress for --advance-patience (about 1 s.e. at 100 episodes)
+# Fields a resume must match: they fix the shapes of what a checkpoint holds, or which
+# stage its stage index means.
+CHECKPOINT_SHAPE_FIELDS = ("blocks", "curriculum", "air_heights")
 AGENT_SHAPE_FIELDS = ("arch", "mp_rounds", "embed_size", "head_size", "mlp_size")
 
 
@@ -209,7 +211,28 @@ class Progress:
     wall_s: float = 0.0
     done: bool = False
     last_success: float | None = None
+    stage_best: float = 0.0  # best evaluation success of the current stage
+    evals_since_best: int = 0  # evaluations of the current stage since it last beat stage_best
     stages: list = dataclasses.field(default_factory=list)  # finished: name, env_steps, wall_s, success
+
+
+def end_of_stage(progress: Progress, success: float, config: TrainConfig, last: bool) -> str | None:
+    """Count an evaluation's `success` into the stage's best and its evaluations since;
+    return why the stage ends now ("threshold" or "plateau") or None. The last stage
+    ends only at the threshold, and only with stop_at_threshold."""
+    if success >= progress.stage_best + PLATEAU_GAIN:
+        progress.stage_best, progress.evals_since_best = success, 0
+    else:
+        progress.evals_since_best += 1
+    if last:
+        return "threshold" if config.stop_at_threshold and success >= config.advance_threshold else None
+    if success >= config.advance_threshold:
+        return "threshold"
+    patience = config.advance_patience
+    # A plateau needs some success first: a stage still at 0 % has not begun to converge.
+    if patience is not None and progress.stage_best > 0 and progress.evals_since_best >= patience:
+        return "plateau"
+    return None
 
 
 def default_run_dir(config: TrainConfig) -> pathlib.Path:
@@ -222,10 +245,11 @@ def config_to_dict(config: TrainConfig) -> dict:
 
 def check_resumable(config: TrainConfig, trained: dict) -> None:
     """Raise ValueError if a checkpoint trained with `trained` cannot continue as `config`."""
-    now = config_to_dict(config)
+    now, default = config_to_dict(config), config_to_dict(TrainConfig())
     for name in CHECKPOINT_SHAPE_FIELDS:
-        if trained[name] != now[name]:
-            raise ValueError(f"resume: the checkpoint has {name}={trained[name]!r}; got {now[name]!r}")
+        before = trained.get(name, default[name])  # a field newer than the checkpoint had its default
+        if before != now[name]:
+            raise ValueError(f"resume: the checkpoint has {name}={before!r}; got {now[name]!r}")
     for name in AGENT_SHAPE_FIELDS:
         if trained["agent"][name] != now["agent"][name]:
             raise ValueError(
@@ -384,30 +408,32 @@ class _Run:
             raise TrainingDiverged(f"training diverged after {self.progress.env_steps:,} env steps: {problem}; {kept}")
 
     def _evaluate(self, stage: Stage, evaluate, key) -> bool:
-        """Evaluate; on success past the threshold finish the stage (and the run, in
-        the last stage with stop_at_threshold). Returns whether the next stage starts."""
+        """Evaluate, and finish the stage (or, in the last, the run) when `end_of_stage`
+        says so. Returns whether the next stage starts."""
         progress = self.progress
         result = summarize(jax.device_get(evaluate(self.agent, key)))
         progress.evals += 1
         progress.last_success = result["success_rate"]
         self._log("eval", stage, **{f"eval/{k}": v for k, v in result.items()})
-        if result["success_rate"] < self.config.advance_threshold:
-            return False
         last = progress.stage == len(self.stages) - 1
-        if last and not self.config.stop_at_threshold:
+        ended_by = end_of_stage(progress, result["success_rate"], self.config, last)
+        if ended_by is None:
             return False
         progress.stages.append(
             {"name": stage.name, "env_steps": progress.env_steps, "wall_s": round(self.wall(), 1),
-             "success": progress.last_success}
+             "success": progress.last_success, "ended_by": ended_by}
         )  # fmt: skip
+        patience = self.config.advance_patience
+        why = f" (plateau: no gain of {PLATEAU_GAIN:.0%} in {patience} evaluations)" if ended_by == "plateau" else ""
         self.logger.message(
-            f"{stage.name}: success {progress.last_success:.0%} after {progress.stage_env_steps:,} env steps"
+            f"{stage.name}: success {progress.last_success:.0%} after {progress.stage_env_steps:,} env steps{why}"
         )
         if last:
             progress.done = True
             return False
         progress.stage += 1
         progress.stage_env_steps = 0
+        progress.stage_best, progress.evals_since_best = 0.0, 0
         return True
 
     def save(self) -> None:

@@ -2,6 +2,7 @@ import jax
 import numpy as np
 import pytest
 
+from stackjax.config import EnvConfig
 from stackjax.env import goals
 from stackjax.env.scene import BLOCK_HALF, GRIPPER_START, SPAWN_RANGE, TABLE_HALF
 
@@ -50,6 +51,21 @@ def test_goals_and_starts_lie_on_the_table_apart(task, n):
     on_table = goal[:, None, :, 2] < BLOCK_HALF + 1e-3
     to_goal = np.linalg.norm(blocks[:, :, None, :2] - goal[:, None, :, :2], axis=-1)
     assert np.where(on_table, to_goal, np.inf).min() >= goals.MIN_SEPARATION - 1e-4
+
+
+def test_air_height_caps_the_lift_of_pick_and_place_goals():
+    assert EnvConfig().air_height == goals.AIR_HEIGHT  # the default is the original's
+    keys = jax.random.split(jax.random.key(5), EPISODES)
+    low = jax.vmap(lambda k: goals.sample_goals("pick_and_place", k, 1, 1, air_height=0.1))(keys)
+    full = jax.vmap(lambda k: goals.sample_goals("pick_and_place", k, 1, 1))(keys)
+    lift_low, lift_full = np.asarray(low[:, 0, 2]) - BLOCK_HALF, np.asarray(full[:, 0, 2]) - BLOCK_HALF
+    assert lift_low.max() <= 0.1 and lift_low.max() > 0.08
+    np.testing.assert_allclose(lift_low, lift_full * (0.1 / goals.AIR_HEIGHT), atol=1e-6)  # same draws, scaled
+    np.testing.assert_array_equal(low[..., :2], full[..., :2])
+    tower = jax.vmap(lambda k: goals.sample_goals("tower", k, 3, 3, air_height=0.1))(keys)
+    np.testing.assert_array_equal(tower, jax.vmap(lambda k: goals.sample_goals("tower", k, 3, 3))(keys))
+    with pytest.raises(ValueError, match=r"^air_height must be in \(0, 0.45\]"):
+        EnvConfig(air_height=0.5)
 
 
 def test_tower_stacks_every_block_on_one_base():

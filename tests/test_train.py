@@ -137,6 +137,71 @@ def test_physics_flags_reach_every_stage_and_its_evaluation():
     assert config.physics == physics
 
 
+# The held-starts run's evaluations (LOG 2026-12-14): 0.05 of gain is progress.
+PICK_AND_PLACE_CURVE = [0.0, 0.0, 0.0, 0.14, 0.35, 0.46, 0.57, 0.64, 0.50, 0.52, 0.62]
+
+
+@pytest.mark.parametrize(
+    ("patience", "threshold", "last", "ends_at", "ended_by"),
+    [
+        (None, 0.8, False, None, None),  # only the threshold ends a stage
+        (3, 0.8, False, 10, "plateau"),  # 0.64 at index 7, then three evaluations without 0.69
+        (4, 0.8, False, None, None),
+        (1, 0.8, False, 8, "plateau"),  # the zeros at the start are no plateau
+        (3, 0.6, False, 7, "threshold"),
+        (1, 0.8, True, None, None),  # the last stage waits for the threshold
+        (1, 0.6, True, 7, "threshold"),
+    ],
+)
+def test_stage_ends_at_the_threshold_or_on_a_plateau(patience, threshold, last, ends_at, ended_by):
+    config = TrainConfig(advance_patience=patience, advance_threshold=threshold)
+    progress = train_lib.Progress()
+    verdicts = [train_lib.end_of_stage(progress, success, config, last) for success in PICK_AND_PLACE_CURVE]
+    ended = [i for i, verdict in enumerate(verdicts) if verdict is not None]
+    assert (ended[0] if ended else None) == ends_at
+    assert (verdicts[ends_at] if ended else None) == ended_by
+    assert progress.stage_best == 0.64
+
+
+def test_stop_at_threshold_off_keeps_the_last_stage_going():
+    config = TrainConfig(advance_threshold=0.5, stop_at_threshold=False)
+    assert train_lib.end_of_stage(train_lib.Progress(), 0.9, config, last=True) is None
+    assert train_lib.end_of_stage(train_lib.Progress(), 0.9, config, last=False) == "threshold"
+
+
+def test_air_heights_add_lower_pick_and_place_stages_first():
+    stages = make_stages(TrainConfig(blocks=2, air_heights=(0.1, 0.25)))
+    assert [s.name for s in stages] == [
+        "pick_and_place-1-air0.1", "pick_and_place-1-air0.25", "pick_and_place-1", "pick_and_place-2", "tower-2",
+    ]  # fmt: skip
+    assert [s.eval_env.air_height for s in stages[:3]] == [0.1, 0.25, 0.45]
+    assert all(s.env.air_height == s.eval_env.air_height for s in stages)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"air_heights": (0.25, 0.1)}, "air_heights must increase within"),
+        ({"air_heights": (0.1, 0.45)}, "air_heights must increase within"),
+        ({"air_heights": (0.1,), "curriculum": "direct"}, "air_heights: only the sequential curriculum"),
+        ({"advance_patience": 0}, "advance_patience must be positive"),
+    ],
+)
+def test_invalid_curriculum_flags_are_refused(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        TrainConfig(**kwargs)
+
+
+def test_resume_refuses_other_stages_and_reads_checkpoints_older_than_a_field():
+    trained = train_lib.config_to_dict(TrainConfig())
+    with pytest.raises(ValueError, match=r"resume: the checkpoint has air_heights=\[\]; got \[0.1\]"):
+        train_lib.check_resumable(TrainConfig(air_heights=(0.1,)), trained)
+    del trained["air_heights"]  # written before the field existed: it had the default
+    train_lib.check_resumable(TrainConfig(), trained)
+    with pytest.raises(ValueError, match="air_heights"):
+        train_lib.check_resumable(TrainConfig(air_heights=(0.1,)), trained)
+
+
 def test_resume_continues_from_the_checkpoint(tmp_path):
     chunk = NUM_ENVS * CHUNK_STEPS
     first = train_lib.train(tiny_config(tmp_path / "run", 8 * chunk), make_env=reach_envs)

@@ -17,7 +17,7 @@ LEVEL = 2 * BLOCK_HALF  # one cube edge, the height of one tower level
 MIN_SEPARATION = 0.075  # between cube centres in the plane: > the 0.0707 diagonal, no overlap
 GRIPPER_CLEARANCE = 0.1  # initial cubes keep this far from the gripper's start xy
 AIR_PROBABILITY = 0.5  # pick-and-place: chance that block 0's goal is lifted
-AIR_HEIGHT = 0.45  # ... by up to this much
+AIR_HEIGHT = 0.45  # ... by up to this much (the original's; EnvConfig.air_height can lower it)
 PYRAMID_SPACING = 0.06  # between neighbouring cubes of one pyramid row
 CANDIDATES = 64  # rejection sampling draws per slot
 AREA_PER_POINT = 0.012  # table area (m^2) one separated point takes in random packing
@@ -81,14 +81,14 @@ def tower_goals(key, num_active, num_slots):
     return jnp.concatenate([xy, (BLOCK_HALF + LEVEL * levels)[:, None]], axis=1)
 
 
-def pick_and_place_goals(key, num_active, num_slots):
-    """Block 0 on the table or, with probability 0.5, up to 0.45 m in the air; the
+def pick_and_place_goals(key, num_active, num_slots, air_height=AIR_HEIGHT):
+    """Block 0 on the table or, with probability 0.5, up to `air_height` in the air; the
     others on the table apart from each other (SPEC: pick-and-place, and with 2 blocks)."""
     key_xy, key_air, key_height = jax.random.split(key, 3)
     low, high = _centre_box()
     xy = _sample_separated(key_xy, low, high, num_slots)
     lifted = jax.random.uniform(key_air) < AIR_PROBABILITY
-    lift = jnp.where(lifted, jax.random.uniform(key_height, maxval=AIR_HEIGHT), 0.0)
+    lift = jnp.where(lifted, jax.random.uniform(key_height, maxval=air_height), 0.0)
     z = jnp.full(num_slots, BLOCK_HALF).at[0].add(lift)
     return jnp.concatenate([xy, z[:, None]], axis=1)
 
@@ -133,8 +133,11 @@ GOAL_SAMPLERS = {
 }
 
 
-def sample_goals(task: str, key, num_active, num_slots: int):
-    """Goals [K, 3] for `task`; slots >= num_active are filled but meaningless."""
+def sample_goals(task: str, key, num_active, num_slots: int, air_height: float = AIR_HEIGHT):
+    """Goals [K, 3] for `task`; slots >= num_active are filled but meaningless.
+    `air_height` caps pick-and-place's air goals (a curriculum over the lift)."""
+    if task == "pick_and_place":
+        return pick_and_place_goals(key, num_active, num_slots, air_height)
     return GOAL_SAMPLERS[task](key, num_active, num_slots)
 
 

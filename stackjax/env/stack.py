@@ -129,7 +129,7 @@ class StackEnv:
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
-        goal = goal_lib.sample_goals(self.config.task, key_goal, num_active, n)  # [N, 3]
+        goal = goal_lib.sample_goals(self.config.task, key_goal, num_active, n, self.config.air_height)  # [N, 3]
         start = goal_lib.sample_block_positions(key_blocks, self.config.task, goal, num_active, n)
         active = jnp.arange(n) < num_active
         block_pos = jnp.where(active[:, None], start, self._parked)  # [N, 3]
