@@ -5,7 +5,7 @@ quantities (drift < 5 mm over 10 s, sink < 2 mm at any time) at the default sett
 this script finds which settings keep them, e.g. warp on a GPU.
 
   python benchmarks/resting_tower.py --impls jax warp --iterations 4 8 16 --substeps 8 16 \
-      --out benchmarks/results/resting_tower_h100.json
+      --contact-timeconsts 0.02 0.01 --out benchmarks/results/resting_tower_h100.json
 
 Each setting keeps the 0.04 s control period: timestep = 0.04 s / substeps. The
 measure itself is `stackjax.env.fidelity.resting_tower`.
@@ -41,6 +41,8 @@ class Args:
     """Line-search iterations to try."""
     substeps: tuple[int, ...] = (8,)
     """Physics steps per control step to try."""
+    contact_timeconsts: tuple[float, ...] = (PhysicsConfig().contact_timeconst,)
+    """Time constants of the cubes' contacts to try (s; smaller is stiffer)."""
     seconds: float = 10.0
     """Simulated time of each run (at most the episode's 2 s per cube)."""
     worlds: int = 2
@@ -55,17 +57,19 @@ def main(argv: list[str] | None = None) -> None:
     common = {"date": utc_now(), "versions": versions(), "command": " ".join(["python", *sys.argv])}
     steps = int(round(args.seconds / CONTROL_PERIOD))
     rows = []
-    for impl, iterations, ls_iterations, substeps in itertools.product(
-        args.impls, args.iterations, args.ls_iterations, args.substeps
+    for impl, iterations, ls_iterations, substeps, timeconst in itertools.product(
+        args.impls, args.iterations, args.ls_iterations, args.substeps, args.contact_timeconsts
     ):
         physics = PhysicsConfig(
             timestep=CONTROL_PERIOD / substeps,
             substeps=substeps,
             solver_iterations=iterations,
             ls_iterations=ls_iterations,
+            contact_timeconst=timeconst,
         )
         env = StackEnv(EnvConfig(task="tower", num_blocks=args.blocks, impl=impl, physics=physics), args.worlds)
         setting = {"impl": impl, "iterations": iterations, "ls_iterations": ls_iterations, "substeps": substeps}
+        setting["contact_timeconst"] = timeconst
         figures = resting_tower(env, steps, args.worlds)
         rows.append({**setting, "blocks": args.blocks, **figures, "device": device_name()})
         rows[-1].update(common)
@@ -78,7 +82,9 @@ def check(args: Args) -> None:
     for impl in args.impls:
         require_impl(impl)
     require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
-    require_positive(args, "iterations", "ls_iterations", "substeps", "seconds", "worlds")
+    require_positive(args, "iterations", "ls_iterations", "substeps", "contact_timeconsts", "seconds", "worlds")
+    for substeps, timeconst in itertools.product(args.substeps, args.contact_timeconsts):
+        PhysicsConfig(timestep=CONTROL_PERIOD / substeps, substeps=substeps, contact_timeconst=timeconst)
     longest = STEPS_PER_BLOCK * args.blocks * CONTROL_PERIOD  # an episode's length: its end resets the tower
     if args.seconds > longest + 1e-9:
         raise ValueError(f"seconds must be at most {longest:g} for {args.blocks} blocks; got {args.seconds}")

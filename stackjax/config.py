@@ -50,6 +50,10 @@ class PhysicsConfig:
     """Position gain of each finger servo in N/m; closing squeezes a cube by up to 2.5 cm."""
     gripper_kp: float = 3000.0
     """Position gain of the Cartesian gripper servos in N/m."""
+    contact_timeconst: float = 0.02
+    """Time constant in s of the cubes' contacts (MuJoCo's solref[0], whose default is
+    0.02): smaller is stiffer, so a cube sinks less into what it rests on. At least 2
+    timesteps."""
     finger_ramp: float = 1.0
     """Half-width of the gripper-action interval, centred on 0, over which both finger
     targets go from closed to open: 1 spreads it over all of [-1, 1]; a small value makes
@@ -58,6 +62,11 @@ class PhysicsConfig:
     def __post_init__(self):
         require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
         require_positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp", "finger_ramp")
+        if self.contact_timeconst < 2 * self.timestep:
+            least = 2 * self.timestep
+            raise ValueError(
+                f"contact_timeconst must be at least 2 timesteps ({least:g} s); got {self.contact_timeconst!r}"
+            )
         if not self.finger_ramp <= 1.0:
             raise ValueError(f"finger_ramp must be in (0, 1]; got {self.finger_ramp!r}")
 
@@ -198,6 +207,10 @@ class BufferConfig:
     """Transitions the buffer holds (rounded down to whole episodes per env)."""
     her_ratio: float = 0.8
     """Fraction of sampled transitions whose goal is relabelled ("future" strategy)."""
+    relabel_moved_only: bool = False
+    """Relabel a transition only if some block moves (1 cm or more) between its step and
+    the future step whose positions become the goal: goals from a still scene are met
+    from the start and reward only keeping the gripper away (SPEC section 9's pitfall)."""
 
     def __post_init__(self):
         require_positive(self, "capacity")

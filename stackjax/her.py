@@ -6,7 +6,8 @@ arrays, written in place by scatters (jit `add` with `donate_argnums=0`). A row 
 sampleable once its episode is truncated, and stops being sampleable the moment its env
 starts overwriting it. `sample` draws transitions uniformly over all stored transitions
 and relabels a `her_ratio` fraction of goals with the "future" strategy: the achieved
-block positions at a uniformly drawn later step of the same episode.
+block positions at a uniformly drawn later step of the same episode (optionally only
+where some block moves by then).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from stackjax.env.reward import compute_reward
 from stackjax.env.stack import ACTION_SIZE, BLOCK_FEATURES, GOAL_FEATURES, ROBOT_FEATURES, Observation
 
 _FLOAT_BYTES, _BOOL_BYTES, _INT_BYTES = 4, 1, 4
+MOVED = 0.01  # m a block must move for `relabel_moved_only` to relabel with its position
 
 
 @struct.dataclass
@@ -185,6 +187,10 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
         achieved = state.blocks[row, future + 1, :, :GOAL_FEATURES]  # [B, K, 3]
         achieved = jnp.where(mask[..., None], achieved, 0.0)  # padded slots keep a zero goal
         relabel = jax.random.bernoulli(key_her, her_ratio, (batch_size,))  # [B]
+        if config.relabel_moved_only:
+            now = state.blocks[row, t, :, :GOAL_FEATURES]  # [B, K, 3]
+            moved = jnp.linalg.norm(achieved - now, axis=-1) >= MOVED  # [B, K]
+            relabel &= jnp.any(mask & moved, axis=-1)
         goal = jnp.where(relabel[:, None, None], achieved, state.goal[row])  # [B, K, 3]
         obs = Observation(robot=state.robot[row, t], blocks=state.blocks[row, t], goal=goal, mask=mask)
         next_obs = Observation(robot=state.robot[row, t + 1], blocks=state.blocks[row, t + 1], goal=goal, mask=mask)

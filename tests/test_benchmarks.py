@@ -128,9 +128,10 @@ def test_scripted_success_reads_the_last_stdout_line(monkeypatch, stdout, expect
 def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):
     resting_tower = load_script("resting_tower")
     out = tmp_path / "rows.json"
-    resting_tower.main(["--blocks", "2", "--seconds", "0.4", "--iterations", "4", "8", "--out", str(out)])
+    resting_tower.main(["--blocks", "2", "--seconds", "0.4", "--contact-timeconsts", "0.02", "0.01", "--out", str(out)])
     rows = json.loads(out.read_text())
-    assert [(r["impl"], r["iterations"]) for r in rows] == [("jax", 4), ("jax", 8)]
+    assert [(r["impl"], r["contact_timeconst"]) for r in rows] == [("jax", 0.02), ("jax", 0.01)]
+    assert rows[1]["worst_sink_mm"] < 0.6 * rows[0]["worst_sink_mm"]  # stiffer contacts sink less
     for row in rows:
         assert row["stable"] and row["passes"] and row["blocks"] == 2
         assert 0 <= row["drift_mm"] < 5 and 0 < row["final_sink_mm"] <= row["worst_sink_mm"] < 2
@@ -139,7 +140,12 @@ def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("args", "needle"), [(["--substeps", "0"], "--substeps"), (["--blocks", "2", "--seconds", "10"], "--seconds")]
+    ("args", "needle"),
+    [
+        (["--substeps", "0"], "--substeps"),
+        (["--blocks", "2", "--seconds", "10"], "--seconds"),
+        (["--contact-timeconsts", "0.005"], "contact_timeconst must be at least 2 timesteps"),
+    ],
 )
 def test_resting_tower_refuses_bad_input(args, needle):
     script = ROOT / "benchmarks" / "resting_tower.py"

@@ -37,3 +37,13 @@ def test_config_is_frozen_hashable_and_derives_sizes():
     assert config.padded_blocks == 6
     assert config.max_episode_steps == 150
     assert config.physics.control_dt == pytest.approx(0.04)
+
+
+def test_contact_timeconst_sets_the_cubes_solref_and_needs_two_timesteps():
+    from stackjax.env.scene import build_mj_model
+
+    model = build_mj_model(2, PhysicsConfig(contact_timeconst=0.01))
+    for i in range(2):
+        assert list(model.geom(f"block{i}").solref) == [0.01, 1.0]
+    with pytest.raises(ValueError, match=r"^contact_timeconst must be at least 2 timesteps \(0.01 s\)"):
+        PhysicsConfig(contact_timeconst=0.008)

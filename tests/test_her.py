@@ -189,6 +189,39 @@ def test_her_ratio_fraction_and_uniform_future():
     assert abs(observed - p.sum()) < 5 * np.sqrt(np.sum(p * (1 - p)))
 
 
+@pytest.mark.parametrize("moved_only", [False, True])
+def test_relabel_moved_only_keeps_the_goals_of_a_still_scene(moved_only):
+    """Env 0's blocks never move; env 1's block 0 moves 2 cm on its episode's last step."""
+    steps, mask = 4, np.array([[True, True, False], [True, False, True]])
+    config = BufferConfig(capacity=2 * steps * 2, her_ratio=1.0, relabel_moved_only=moved_only)
+    buffer = make_her_buffer(config, 2, steps, K)
+
+    def obs_at(t):
+        blocks = np.zeros((2, K, 15), np.float32)
+        blocks[..., 0] = 0.1 * np.arange(K)
+        blocks[1, 0, 0] += 0.02 * (t >= steps)
+        robot = np.zeros((2, 10), np.float32)
+        robot[:, 3], robot[:, 5] = np.arange(2), t  # env and step, for decoding
+        return as_obs(robot, blocks, np.where(mask[..., None], -1.0, 0.0).astype(np.float32), mask)
+
+    state = buffer.init()
+    for t in range(steps):
+        state = buffer.add(state, obs_at(t), jnp.zeros((2, 4)), obs_at(t + 1), jnp.full(2, t == steps - 1))
+    batch = draw(buffer, state, 8_000)
+    env, t = np.asarray(batch.obs.robot[:, 3]).astype(int), np.asarray(batch.obs.robot[:, 5]).astype(int)
+    relabelled = np.asarray(batch.obs.goal[:, 0, 2]) == 0.0  # achieved goals have z = 0, desired ones -1
+    if not moved_only:
+        assert relabelled.all()
+        return
+    assert not relabelled[env == 0].any()  # a still scene keeps its desired goal
+    # Env 1 relabels only with its final positions: f = T - 1, chosen with probability 1 / (T - t).
+    later = env == 1
+    np.testing.assert_allclose(np.asarray(batch.obs.goal)[later & relabelled, 0, 0], 0.02, atol=1e-7)
+    for step in range(steps):
+        share = relabelled[later & (t == step)].mean()
+        assert abs(share - 1 / (steps - step)) < 0.06, (step, share)
+
+
 # -- 2. rewards ----------------------------------------------------------------------
 
 

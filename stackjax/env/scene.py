@@ -56,6 +56,7 @@ def build_mj_model(num_blocks: int, physics: PhysicsConfig) -> mujoco.MjModel:
             size=[BLOCK_HALF] * 3,
             mass=physics.block_mass,
             friction=[physics.block_friction, 0.005, 0.0001],
+            solref=[physics.contact_timeconst, 1.0],  # critically damped
             condim=3,
             contype=2,
             conaffinity=7,
