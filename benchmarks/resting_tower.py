@@ -84,7 +84,10 @@ def check(args: Args) -> None:
     require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
     require_positive(args, "iterations", "ls_iterations", "substeps", "contact_timeconsts", "seconds", "worlds")
     for substeps, timeconst in itertools.product(args.substeps, args.contact_timeconsts):
-        PhysicsConfig(timestep=CONTROL_PERIOD / substeps, substeps=substeps, contact_timeconst=timeconst)
+        timestep = CONTROL_PERIOD / substeps
+        if not timeconst >= 2 * timestep:
+            least = f"2 timesteps ({2 * timestep:g} s) at --substeps {substeps}"
+            raise ValueError(f"contact_timeconsts: {timeconst:g} s is under {least}")
     longest = STEPS_PER_BLOCK * args.blocks * CONTROL_PERIOD  # an episode's length: its end resets the tower
     if args.seconds > longest + 1e-9:
         raise ValueError(f"seconds must be at most {longest:g} for {args.blocks} blocks; got {args.seconds}")

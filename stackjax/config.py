@@ -51,9 +51,9 @@ class PhysicsConfig:
     gripper_kp: float = 3000.0
     """Position gain of the Cartesian gripper servos in N/m."""
     contact_timeconst: float = 0.02
-    """Time constant in s of the cubes' contacts (MuJoCo's solref[0], whose default is
-    0.02): smaller is stiffer, so a cube sinks less into what it rests on. At least 2
-    timesteps."""
+    """Time constant in s of the cubes' contacts (their solref[0]; MuJoCo's default is
+    0.02): smaller is stiffer, so a cube sinks less into the cube below. A contact with
+    the table or a finger pad averages it with their 0.02. At least 2 timesteps."""
     finger_ramp: float = 1.0
     """Half-width of the gripper-action interval, centred on 0, over which both finger
     targets go from closed to open: 1 spreads it over all of [-1, 1]; a small value makes
@@ -62,11 +62,9 @@ class PhysicsConfig:
     def __post_init__(self):
         require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
         require_positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp", "finger_ramp")
-        if self.contact_timeconst < 2 * self.timestep:
-            least = 2 * self.timestep
-            raise ValueError(
-                f"contact_timeconst must be at least 2 timesteps ({least:g} s); got {self.contact_timeconst!r}"
-            )
+        if not self.contact_timeconst >= 2 * self.timestep:  # MuJoCo would quietly raise it to that
+            least = f"2 x timestep = {2 * self.timestep:g} s"
+            raise ValueError(f"contact_timeconst must be at least {least}; got {self.contact_timeconst!r}")
         if not self.finger_ramp <= 1.0:
             raise ValueError(f"finger_ramp must be in (0, 1]; got {self.finger_ramp!r}")
 
@@ -303,6 +301,8 @@ class TrainConfig:
             require_positive(self, "devices")
         if self.advance_patience is not None:
             require_positive(self, "advance_patience")
+            if self.curriculum != "sequential" or (self.blocks == 1 and not self.air_heights):
+                raise ValueError("advance_patience: this curriculum has one stage, which only --advance-threshold ends")
         heights = self.air_heights
         if heights and self.curriculum != "sequential":
             raise ValueError(

@@ -81,9 +81,19 @@ def policy_env(sac: SAC, trained: dict, task: str, blocks: int, episodes: int, i
     """The scene a loaded policy (`load_policy`, which also gives its training config
     `trained`) plays `episodes` parallel episodes of `task` with `blocks` cubes in: the
     physics it was trained with, its observations padded to the policy's slots."""
-    physics = PhysicsConfig(**trained.get("physics", {}))
-    config = EnvConfig(task=task, num_blocks=blocks, max_blocks=sac.num_slots, impl=impl, physics=physics)
+    config = EnvConfig(
+        task=task, num_blocks=blocks, max_blocks=sac.num_slots, impl=impl, physics=trained_physics(trained)
+    )
     return StackEnv(config, num_worlds=episodes)
+
+
+def trained_physics(trained: dict) -> PhysicsConfig:
+    """The physics a run was trained with, from its config (`load_policy`); runs older
+    than the record had the defaults. ValueError if this version cannot build it."""
+    try:
+        return PhysicsConfig(**trained.get("physics", {}))
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"checkpoint: its physics does not build here ({error})") from None
 
 
 def run_episodes(

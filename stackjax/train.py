@@ -77,9 +77,9 @@ PRESETS: dict[str, TrainConfig] = {
     ),
 }
 PLATEAU_GAIN = 0.05  # success gain that counts as progress for --advance-patience (about 1 s.e. at 100 episodes)
-# Fields a resume must match: they fix the shapes of what a checkpoint holds, or which
-# stage its stage index means.
-CHECKPOINT_SHAPE_FIELDS = ("blocks", "curriculum", "air_heights")
+# Fields a resume must match: they fix the shapes of what a checkpoint holds, which stage
+# its stage index means, or the scene its policy was trained in.
+RESUME_MATCH_FIELDS = ("blocks", "curriculum", "air_heights", "physics")
 AGENT_SHAPE_FIELDS = ("arch", "mp_rounds", "embed_size", "head_size", "mlp_size")
 
 
@@ -211,8 +211,8 @@ class Progress:
     wall_s: float = 0.0
     done: bool = False
     last_success: float | None = None
-    stage_best: float = 0.0  # best evaluation success of the current stage
-    evals_since_best: int = 0  # evaluations of the current stage since it last beat stage_best
+    stage_best: float = 0.0  # the current stage's last evaluation success that beat the one before by PLATEAU_GAIN
+    evals_since_best: int = 0  # evaluations of the current stage since then
     stages: list = dataclasses.field(default_factory=list)  # finished: name, env_steps, wall_s, success
 
 
@@ -220,7 +220,7 @@ def end_of_stage(progress: Progress, success: float, config: TrainConfig, last: 
     """Count an evaluation's `success` into the stage's best and its evaluations since;
     return why the stage ends now ("threshold" or "plateau") or None. The last stage
     ends only at the threshold, and only with stop_at_threshold."""
-    if success >= progress.stage_best + PLATEAU_GAIN:
+    if success >= progress.stage_best + PLATEAU_GAIN - 1e-9:  # 5 more episodes in 100 count, rounding aside
         progress.stage_best, progress.evals_since_best = success, 0
     else:
         progress.evals_since_best += 1
@@ -246,8 +246,10 @@ def config_to_dict(config: TrainConfig) -> dict:
 def check_resumable(config: TrainConfig, trained: dict) -> None:
     """Raise ValueError if a checkpoint trained with `trained` cannot continue as `config`."""
     now, default = config_to_dict(config), config_to_dict(TrainConfig())
-    for name in CHECKPOINT_SHAPE_FIELDS:
+    for name in RESUME_MATCH_FIELDS:
         before = trained.get(name, default[name])  # a field newer than the checkpoint had its default
+        if isinstance(before, dict):  # the same for the fields of a nested config
+            before = {**default[name], **before}
         if before != now[name]:
             raise ValueError(f"resume: the checkpoint has {name}={before!r}; got {now[name]!r}")
     for name in AGENT_SHAPE_FIELDS:

@@ -144,7 +144,10 @@ def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):
     [
         (["--substeps", "0"], "--substeps"),
         (["--blocks", "2", "--seconds", "10"], "--seconds"),
-        (["--contact-timeconsts", "0.005"], "contact_timeconst must be at least 2 timesteps"),
+        (
+            ["--contact-timeconsts", "0.005"],
+            "--contact-timeconsts: 0.005 s is under 2 timesteps (0.01 s) at --substeps 8",
+        ),
     ],
 )
 def test_resting_tower_refuses_bad_input(args, needle):

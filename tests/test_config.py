@@ -45,5 +45,6 @@ def test_contact_timeconst_sets_the_cubes_solref_and_needs_two_timesteps():
     model = build_mj_model(2, PhysicsConfig(contact_timeconst=0.01))
     for i in range(2):
         assert list(model.geom(f"block{i}").solref) == [0.01, 1.0]
-    with pytest.raises(ValueError, match=r"^contact_timeconst must be at least 2 timesteps \(0.01 s\)"):
-        PhysicsConfig(contact_timeconst=0.008)
+    for too_soft in (0.008, float("nan")):
+        with pytest.raises(ValueError, match=r"^contact_timeconst must be at least 2 x timestep = 0.01 s"):
+            PhysicsConfig(contact_timeconst=too_soft)

@@ -104,3 +104,5 @@ def test_policy_env_plays_in_the_physics_the_policy_was_trained_with():
     assert env.config.physics == PhysicsConfig(finger_ramp=0.05, block_mass=0.3)
     assert env.config.max_blocks == 2 and env.config.task == "tower"
     assert policy_env(sac, {}, "tower", 2, episodes=3).config.physics == PhysicsConfig()  # runs before it was recorded
+    with pytest.raises(ValueError, match=r"^checkpoint: its physics does not build here"):
+        policy_env(sac, {"physics": {"gravity": 1.0}}, "tower", 2, episodes=3)

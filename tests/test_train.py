@@ -163,6 +163,36 @@ def test_stage_ends_at_the_threshold_or_on_a_plateau(patience, threshold, last, 
     assert progress.stage_best == 0.64
 
 
+def test_a_gain_of_five_episodes_in_100_counts_despite_rounding():
+    config = TrainConfig(advance_patience=1)
+    progress = train_lib.Progress()
+    assert [train_lib.end_of_stage(progress, s, config, last=False) for s in (0.12, 0.17)] == [None, None]
+    assert progress.stage_best == 0.17 and progress.evals_since_best == 0
+
+
+def test_progress_of_a_checkpoint_older_than_the_plateau_counters_loads():
+    old = dataclasses.asdict(train_lib.Progress(stage=2, evals=7))
+    del old["stage_best"], old["evals_since_best"]
+    progress = train_lib.Progress(**old)
+    assert progress.stage == 2 and progress.stage_best == 0.0 and progress.evals_since_best == 0
+
+
+def test_a_run_moves_on_at_each_plateau_and_counts_anew_in_every_stage(tmp_path, monkeypatch):
+    """Evaluations scripted at 30 %: with patience 2, each stage but the last ends at its
+    third evaluation, and the last goes on until the budget ends."""
+    chunk = NUM_ENVS * CHUNK_STEPS
+    monkeypatch.setattr(train_lib, "summarize", lambda result: {"success_rate": 0.3})
+    config = tiny_config(
+        tmp_path / "run", 8 * chunk, curriculum="sequential", advance_patience=2, advance_threshold=0.9,
+        stop_at_threshold=True,
+    )  # fmt: skip
+    summary = train_lib.train(config, make_env=reach_envs)
+    assert [(s["name"], s["ended_by"], s["env_steps"]) for s in summary["stages"]] == [
+        ("pick_and_place-1", "plateau", 3 * chunk), ("pick_and_place-2", "plateau", 6 * chunk),
+    ]  # fmt: skip
+    assert summary["stage"] == "tower-2" and not summary["done"] and summary["env_steps"] == 8 * chunk
+
+
 def test_stop_at_threshold_off_keeps_the_last_stage_going():
     config = TrainConfig(advance_threshold=0.5, stop_at_threshold=False)
     assert train_lib.end_of_stage(train_lib.Progress(), 0.9, config, last=True) is None
@@ -185,6 +215,8 @@ def test_air_heights_add_lower_pick_and_place_stages_first():
         ({"air_heights": (0.1, 0.45)}, "air_heights must increase within"),
         ({"air_heights": (0.1,), "curriculum": "direct"}, "air_heights: only the sequential curriculum"),
         ({"advance_patience": 0}, "advance_patience must be positive"),
+        ({"advance_patience": 2, "curriculum": "direct"}, "advance_patience: this curriculum has one stage"),
+        ({"advance_patience": 2, "blocks": 1}, "advance_patience: this curriculum has one stage"),
     ],
 )
 def test_invalid_curriculum_flags_are_refused(kwargs, message):
@@ -200,6 +232,13 @@ def test_resume_refuses_other_stages_and_reads_checkpoints_older_than_a_field():
     train_lib.check_resumable(TrainConfig(), trained)
     with pytest.raises(ValueError, match="air_heights"):
         train_lib.check_resumable(TrainConfig(air_heights=(0.1,)), trained)
+    # The physics too: a recorded field keeps its value, a newer one its default.
+    switch = TrainConfig(physics=PhysicsConfig(finger_ramp=0.05))
+    trained = train_lib.config_to_dict(switch)
+    del trained["physics"]["contact_timeconst"]
+    train_lib.check_resumable(switch, trained)
+    with pytest.raises(ValueError, match="resume: the checkpoint has physics="):
+        train_lib.check_resumable(TrainConfig(), trained)
 
 
 def test_resume_continues_from_the_checkpoint(tmp_path):

@@ -10,12 +10,12 @@ import sys
 import jax
 import numpy as np
 
-from stackjax.config import EnvConfig, PhysicsConfig
+from stackjax.config import EnvConfig
 from stackjax.env.stack import StackEnv
-from stackjax.evaluate import load_policy, make_evaluator
+from stackjax.evaluate import load_policy, make_evaluator, trained_physics
 
 sac, agent, trained = load_policy(sys.argv[1], 1)
-physics = PhysicsConfig(**trained.get("physics", {}))
+physics = trained_physics(trained)
 E = 64  # episodes
 env = StackEnv(EnvConfig("pick_and_place", 1, sac.num_slots, physics=physics, grasp_start_prob=1.0), num_worlds=E)
 for deterministic in (True, False):

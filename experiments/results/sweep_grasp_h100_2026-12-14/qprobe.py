@@ -12,16 +12,16 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from stackjax.config import EnvConfig, PhysicsConfig
+from stackjax.config import EnvConfig
 from stackjax.env import scene
 from stackjax.env.goals import has_lifted_goal
 from stackjax.env.stack import StackEnv
-from stackjax.evaluate import load_policy
+from stackjax.evaluate import load_policy, trained_physics
 
 run = sys.argv[1]
 E = 256
 sac, agent, trained = load_policy(run, 1)
-physics = PhysicsConfig(**trained.get("physics", {}))
+physics = trained_physics(trained)
 
 
 def make_env(grasp_start_prob):
