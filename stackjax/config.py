@@ -22,6 +22,7 @@ TASKS: tuple[str, ...] = ("pick_and_place", "tower", "multi_tower", "pyramid")
 IMPLS: tuple[str, ...] = ("jax", "warp")
 MIN_BLOCKS, MAX_BLOCKS = 1, 9
 STEPS_PER_BLOCK = 50  # episode length per active block (SPEC section 1)
+AIR_HEIGHT = 0.45  # m: pick-and-place's highest air goal above the table (SPEC section 3)
 # Fewest blocks each task needs to be what its name says.
 TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
 
@@ -92,7 +93,7 @@ class EnvConfig:
     grasp_start_prob: float = 0.0
     """Probability that an episode starts with one active cube, picked at random, held
     in the closed fingers where it lies (HER's pick-and-place exploration aid)."""
-    air_height: float = 0.45
+    air_height: float = AIR_HEIGHT
     """Pick-and-place: the highest an air goal is lifted above the table, in m (the
     original's 0.45; lower values make a curriculum over the lift)."""
     physics: PhysicsConfig = PhysicsConfig()
@@ -100,8 +101,8 @@ class EnvConfig:
 
     def __post_init__(self):
         require_one_of("task", self.task, TASKS)
-        if not 0.0 < self.air_height <= 0.45:
-            raise ValueError(f"air_height must be in (0, 0.45]; got {self.air_height!r}")
+        if not 0.0 < self.air_height <= AIR_HEIGHT:
+            raise ValueError(f"air_height must be in (0, {AIR_HEIGHT:g}]; got {self.air_height!r}")
         require_one_of("impl", self.impl, IMPLS)
         require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
@@ -308,8 +309,8 @@ class TrainConfig:
             raise ValueError(
                 f"air_heights: only the sequential curriculum has pick-and-place stages; got {self.curriculum}"
             )
-        if any(not 0.0 < h < 0.45 for h in heights) or list(heights) != sorted(set(heights)):
-            raise ValueError(f"air_heights must increase within (0, 0.45); got {' '.join(map(str, heights))}")
+        if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
+            raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")
         require_probability("advance_threshold", self.advance_threshold)
         require_probability("grasp_start_prob", self.grasp_start_prob)
         require_not_file("run_dir", self.run_dir)

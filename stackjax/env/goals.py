@@ -11,13 +11,13 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from stackjax.config import AIR_HEIGHT
 from stackjax.env.scene import BLOCK_HALF, GRIPPER_START, SPAWN_RANGE
 
 LEVEL = 2 * BLOCK_HALF  # one cube edge, the height of one tower level
 MIN_SEPARATION = 0.075  # between cube centres in the plane: > the 0.0707 diagonal, no overlap
 GRIPPER_CLEARANCE = 0.1  # initial cubes keep this far from the gripper's start xy
-AIR_PROBABILITY = 0.5  # pick-and-place: chance that block 0's goal is lifted
-AIR_HEIGHT = 0.45  # ... by up to this much (the original's; EnvConfig.air_height can lower it)
+AIR_PROBABILITY = 0.5  # pick-and-place: chance that block 0's goal is lifted (by up to AIR_HEIGHT)
 PYRAMID_SPACING = 0.06  # between neighbouring cubes of one pyramid row
 CANDIDATES = 64  # rejection sampling draws per slot
 AREA_PER_POINT = 0.012  # table area (m^2) one separated point takes in random packing
