@@ -27,6 +27,15 @@ AIR_HEIGHT = 0.45  # m: pick-and-place's highest air goal above the table (SPEC 
 TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
 
 
+def require_grasp_start(prob: float, height: float) -> None:
+    """ValueError unless held starts have a probability and a lift in [0, AIR_HEIGHT] m."""
+    require_probability("grasp_start_prob", prob)
+    if not 0.0 <= height <= AIR_HEIGHT:
+        raise ValueError(f"grasp_start_height must be in [0, {AIR_HEIGHT:g}]; got {height!r}")
+    if height > 0 and prob == 0:
+        raise ValueError("grasp_start_height lifts the held starts: set grasp_start_prob above 0 too")
+
+
 @dataclasses.dataclass(frozen=True)
 class PhysicsConfig:
     """The simulated scene: one control step is `substeps` physics steps of `timestep`."""
@@ -46,7 +55,12 @@ class PhysicsConfig:
     block_mass: float = 0.2
     """Mass of one cube in kg (the original's 2 kg needs a far stiffer grip; see README)."""
     block_friction: float = 1.0
-    """Sliding friction of the cubes (pads: 1.0, torsional 0.05, rolling 0.01)."""
+    """Sliding friction of the cubes (torsional 0.005, rolling 0.0001)."""
+    pad_friction: float = 1.0
+    """Sliding friction of the finger pads (torsional 0.05, rolling 0.01); a contact takes
+    the larger of its two geoms'. At 1 a lifted cube slips out unless the fingers close
+    harder than a gripper command of -0.6. At 2 any closing command holds it, but the pads
+    drag the cubes they brush: the scripted expert's 3-pyramid falls from 100 % to 56 %."""
     finger_kp: float = 300.0
     """Position gain of each finger servo in N/m; closing squeezes a cube by up to 2.5 cm."""
     gripper_kp: float = 3000.0
@@ -62,7 +76,7 @@ class PhysicsConfig:
 
     def __post_init__(self):
         require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
-        require_positive(self, "block_mass", "block_friction", "finger_kp", "gripper_kp", "finger_ramp")
+        require_positive(self, "block_mass", "block_friction", "pad_friction", "finger_kp", "gripper_kp", "finger_ramp")
         if not self.contact_timeconst >= 2 * self.timestep:  # MuJoCo would quietly raise it to that
             least = f"2 x timestep = {2 * self.timestep:g} s"
             raise ValueError(f"contact_timeconst must be at least {least}; got {self.contact_timeconst!r}")
@@ -93,6 +107,9 @@ class EnvConfig:
     grasp_start_prob: float = 0.0
     """Probability that an episode starts with one active cube, picked at random, held
     in the closed fingers where it lies (HER's pick-and-place exploration aid)."""
+    grasp_start_height: float = 0.0
+    """Held starts lift the held cube and the hand straight up by U(0, this) m, so that
+    hindsight goals cover the air (0: it starts where it lies on the table)."""
     air_height: float = AIR_HEIGHT
     """Pick-and-place: the highest an air goal is lifted above the table, in m (the
     original's 0.45; lower values make a curriculum over the lift)."""
@@ -107,7 +124,7 @@ class EnvConfig:
         require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
         require_in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
-        require_probability("grasp_start_prob", self.grasp_start_prob)
+        require_grasp_start(self.grasp_start_prob, self.grasp_start_height)
         need = TASK_MIN_BLOCKS[self.task]
         if self.fewest_active < need:
             raise ValueError(
@@ -278,6 +295,8 @@ class TrainConfig:
     grasp_start_prob: float = 0.0
     """Share of training episodes that start with a random active cube held in the
     closed fingers (the HER paper's aid for pick-and-place); evaluation never does."""
+    grasp_start_height: float = 0.0
+    """Held starts lift the cube and hand straight up by U(0, this) m (at most 0.45)."""
     progress: bool = True
     """Show a progress bar."""
     preset: Preset | None = None
@@ -312,7 +331,7 @@ class TrainConfig:
         if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
             raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")
         require_probability("advance_threshold", self.advance_threshold)
-        require_probability("grasp_start_prob", self.grasp_start_prob)
+        require_grasp_start(self.grasp_start_prob, self.grasp_start_height)
         require_not_file("run_dir", self.run_dir)
         longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
         if self.buffer.capacity < longest:

@@ -32,7 +32,8 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
 
     def stage(name, base, **train_only):
         """Evaluation in `base`; training in `base` with `train_only` and the held starts."""
-        train_env = dataclasses.replace(base, grasp_start_prob=config.grasp_start_prob, **train_only)
+        held = dict(grasp_start_prob=config.grasp_start_prob, grasp_start_height=config.grasp_start_height)
+        train_env = dataclasses.replace(base, **held, **train_only)
         return Stage(name, train_env, base)
 
     if config.curriculum == "direct":

@@ -14,12 +14,14 @@ import dataclasses
 import json
 import sys
 import time
+from typing import Annotated
 
 import jax
 import jax.numpy as jnp
+import tyro
 from flax import struct
 
-from stackjax.config import EnvConfig, Impl, Task
+from stackjax.config import EnvConfig, Impl, PhysicsConfig, Task
 from stackjax.env.reward import DELTA
 from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import ACTION_SCALE, Observation, StackEnv, count_placed, require_impl
@@ -177,12 +179,15 @@ class ScriptedArgs:
     """Random seed for goals and initial cubes."""
     impl: Impl = "jax"
     """MJX implementation: jax or warp (GPU, needs the warp extra)."""
+    physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig()
+    """The simulated scene."""
     json: bool = False
     """Print one JSON object instead of a sentence."""
 
 
 def run(args: ScriptedArgs) -> dict:
-    env = StackEnv(EnvConfig(task=args.task, num_blocks=args.blocks, impl=args.impl), num_worlds=args.num_envs)
+    config = EnvConfig(task=args.task, num_blocks=args.blocks, impl=args.impl, physics=args.physics)
+    env = StackEnv(config, num_worlds=args.num_envs)
     rollout = make_rollout(env, args.num_envs)
     rounds = -(-args.episodes // args.num_envs)
     keys = jax.random.split(jax.random.key(args.seed), rounds)
@@ -205,6 +210,7 @@ def run(args: ScriptedArgs) -> dict:
         "num_envs": args.num_envs,
         "seed": args.seed,
         "impl": args.impl,
+        "physics": dataclasses.asdict(args.physics),
         "device": device_name(),
         "versions": versions(),
         "compile_s": round(compile_s, 2),

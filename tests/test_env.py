@@ -1,3 +1,5 @@
+import dataclasses
+
 import chex
 import jax
 import jax.numpy as jnp
@@ -196,6 +198,45 @@ def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing
     which = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)[held]
     assert set(which.tolist()) == {0, 1}
     np.testing.assert_array_equal(half.obs.goal, plain.obs.goal)
+
+
+def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up():
+    keys = jax.random.split(jax.random.key(9), 64)
+    config = EnvConfig(task="pick_and_place", num_blocks=2, grasp_start_prob=1.0)
+    on_table = jax.vmap(StackEnv(config).reset)(keys)
+    env = StackEnv(dataclasses.replace(config, grasp_start_height=0.3))
+    lifted = jax.jit(jax.vmap(env.reset))(keys)
+    blocks, table_blocks = np.asarray(lifted.obs.block_pos), np.asarray(on_table.obs.block_pos)
+    held = np.argmin(np.linalg.norm(table_blocks - np.asarray(on_table.obs.gripper_pos)[:, None], axis=-1), axis=1)
+    rows = np.arange(64)
+    # The same cube is held; it and the hand rose by U(0, 0.3); the other cube and goals stay.
+    rise = blocks[rows, held, 2] - table_blocks[rows, held, 2]
+    assert (rise >= 0).all() and (rise <= 0.3).all() and rise.std() > 0.05, rise
+    np.testing.assert_allclose(np.asarray(lifted.obs.gripper_pos), blocks[rows, held], atol=1e-6)
+    np.testing.assert_array_equal(blocks[rows, 1 - held], table_blocks[rows, 1 - held])
+    np.testing.assert_array_equal(blocks[rows, held, :2], table_blocks[rows, held, :2])
+    np.testing.assert_array_equal(lifted.obs.goal, on_table.obs.goal)
+    # Holding still and shut for 10 steps (0.4 s), the fingers keep the cube up in the hand.
+    step = jax.jit(jax.vmap(env.step))
+    state = lifted
+    for _ in range(10):
+        state = step(state, jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (64, 1)))
+    after = np.asarray(state.obs.block_pos)[rows, held]
+    assert (np.linalg.norm(after - np.asarray(state.obs.gripper_pos), axis=-1) < 0.02).all()
+    assert (np.abs(after[:, 2] - blocks[rows, held, 2]) < 0.015).all()
+
+
+@pytest.mark.parametrize(
+    ("prob", "height", "message"),
+    [
+        (0.5, -0.1, r"^grasp_start_height must be in \[0, 0.45\]"),
+        (0.5, 0.5, r"^grasp_start_height must be in"),
+        (0.0, 0.2, r"^grasp_start_height lifts the held starts: set grasp_start_prob above 0"),
+    ],
+)
+def test_bad_grasp_start_height_is_refused(prob, height, message):
+    with pytest.raises(ValueError, match=message):
+        EnvConfig(grasp_start_prob=prob, grasp_start_height=height)
 
 
 @pytest.mark.parametrize("prob", [-0.1, 1.5])

@@ -66,6 +66,8 @@ def build_mj_model(num_blocks: int, physics: PhysicsConfig) -> mujoco.MjModel:
         goal_site.type = mujoco.mjtGeom.mjGEOM_BOX
         goal_site.size = [BLOCK_HALF] * 3
         goal_site.rgba = [*BLOCK_COLORS[i], 0.3]
+    for pad in ("pad_left", "pad_right"):
+        spec.geom(pad).friction[0] = physics.pad_friction
     model = spec.compile()
     for name in ("grip_x", "grip_y", "grip_z"):
         _set_position_gain(model, name, physics.gripper_kp)

@@ -125,7 +125,8 @@ class StackEnv:
 
     def reset(self, key: jax.Array) -> State:
         """A new episode: goals from the task's distribution, cubes on the table; with
-        probability `config.grasp_start_prob`, one active cube starts in the closed fingers."""
+        probability `config.grasp_start_prob`, one active cube starts in the closed fingers,
+        lifted by U(0, `config.grasp_start_height`)."""
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
@@ -139,6 +140,10 @@ class StackEnv:
             key, key_grasp, key_which = jax.random.split(key, 3)
             held = jax.random.bernoulli(key_grasp, self.config.grasp_start_prob)
             which = jax.random.randint(key_which, (), 0, num_active)
+            if self.config.grasp_start_height > 0:  # static, as above
+                key, key_lift = jax.random.split(key)
+                lift = jax.random.uniform(key_lift, (), maxval=self.config.grasp_start_height)
+                block_pos = block_pos.at[which, 2].add(jnp.where(held, lift, 0.0))
             # Grip site at the cube's centre, pads touching its faces, servos squeezing shut.
             gripper = jnp.where(held, block_pos[which], gripper)
             fingers = jnp.where(held, scene.BLOCK_HALF, fingers)
