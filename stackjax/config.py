@@ -27,9 +27,13 @@ AIR_HEIGHT = 0.45  # m: pick-and-place's highest air goal above the table (SPEC 
 TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
 
 
-def require_grasp_start(prob: float, height: float) -> None:
-    """ValueError unless held starts have a probability and a lift in [0, AIR_HEIGHT] m."""
+def require_grasp_start(prob: float, height: float, pregrasp_prob: float) -> None:
+    """ValueError unless held and pre-grasp starts have probabilities summing to at most
+    1 and the held ones a lift in [0, AIR_HEIGHT] m."""
     require_probability("grasp_start_prob", prob)
+    require_probability("pregrasp_start_prob", pregrasp_prob)
+    if prob + pregrasp_prob > 1.0:
+        raise ValueError(f"grasp_start_prob + pregrasp_start_prob must be at most 1; got {prob} + {pregrasp_prob}")
     if not 0.0 <= height <= AIR_HEIGHT:
         raise ValueError(f"grasp_start_height must be in [0, {AIR_HEIGHT:g}]; got {height!r}")
     if height > 0 and prob == 0:
@@ -110,6 +114,9 @@ class EnvConfig:
     grasp_start_height: float = 0.0
     """Held starts lift the held cube and the hand straight up by U(0, this) m, so that
     hindsight goals cover the air (0: it starts where it lies on the table)."""
+    pregrasp_start_prob: float = 0.0
+    """Probability that an episode starts instead with the open fingers around an active
+    cube on the table, the grip site at its centre: one close away from a held start."""
     air_height: float = AIR_HEIGHT
     """Pick-and-place: the highest an air goal is lifted above the table, in m (the
     original's 0.45; lower values make a curriculum over the lift)."""
@@ -124,7 +131,7 @@ class EnvConfig:
         require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
         require_in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
-        require_grasp_start(self.grasp_start_prob, self.grasp_start_height)
+        require_grasp_start(self.grasp_start_prob, self.grasp_start_height, self.pregrasp_start_prob)
         need = TASK_MIN_BLOCKS[self.task]
         if self.fewest_active < need:
             raise ValueError(
@@ -297,6 +304,9 @@ class TrainConfig:
     closed fingers (the HER paper's aid for pick-and-place); evaluation never does."""
     grasp_start_height: float = 0.0
     """Held starts lift the cube and hand straight up by U(0, this) m (at most 0.45)."""
+    pregrasp_start_prob: float = 0.0
+    """Share of training episodes that start with the open fingers around a cube on the
+    table (a pre-grasp: closing and lifting are left to the policy)."""
     progress: bool = True
     """Show a progress bar."""
     preset: Preset | None = None
@@ -331,7 +341,7 @@ class TrainConfig:
         if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
             raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")
         require_probability("advance_threshold", self.advance_threshold)
-        require_grasp_start(self.grasp_start_prob, self.grasp_start_height)
+        require_grasp_start(self.grasp_start_prob, self.grasp_start_height, self.pregrasp_start_prob)
         require_not_file("run_dir", self.run_dir)
         longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
         if self.buffer.capacity < longest:

@@ -32,8 +32,12 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
 
     def stage(name, base, **train_only):
         """Evaluation in `base`; training in `base` with `train_only` and the held starts."""
-        held = dict(grasp_start_prob=config.grasp_start_prob, grasp_start_height=config.grasp_start_height)
-        train_env = dataclasses.replace(base, **held, **train_only)
+        starts = dict(
+            grasp_start_prob=config.grasp_start_prob,
+            grasp_start_height=config.grasp_start_height,
+            pregrasp_start_prob=config.pregrasp_start_prob,
+        )
+        train_env = dataclasses.replace(base, **starts, **train_only)
         return Stage(name, train_env, base)
 
     if config.curriculum == "direct":

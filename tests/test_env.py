@@ -226,17 +226,58 @@ def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up()
     assert (np.abs(after[:, 2] - blocks[rows, held, 2]) < 0.015).all()
 
 
+def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts():
+    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, pregrasp_start_prob=1.0))
+    reset, step = jax.jit(jax.vmap(env.reset)), jax.jit(jax.vmap(env.step))
+    start = reset(jax.random.split(jax.random.key(10), B))
+    grip, blocks = np.asarray(start.obs.gripper_pos), np.asarray(start.obs.block_pos)
+    held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [B]
+    rows = np.arange(B)
+    np.testing.assert_allclose(grip, blocks[rows, held], atol=1e-6)  # grip site at a cube's centre
+    np.testing.assert_allclose(blocks[..., 2], scene.BLOCK_HALF)  # on the table
+    np.testing.assert_allclose(start.data.qpos[:, 3:5], scene.FINGER_OPEN)  # fingers open
+    np.testing.assert_allclose(start.data.ctrl[:, 3:5], scene.FINGER_OPEN)
+    # Closing in place for 3 steps, then up for 10: the cube goes up in the hand.
+    close, up_closed = (jnp.tile(jnp.array(a), (B, 1)) for a in ([0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 1.0, -1.0]))
+    state = start
+    for action in [close] * 3 + [up_closed] * 10:
+        state = step(state, action)
+    lifted = np.asarray(state.obs.block_pos)[rows, held]
+    assert (lifted[:, 2] > 0.15).all() and (np.linalg.norm(lifted - state.obs.gripper_pos, axis=-1) < 0.02).all()
+    # Up without closing, the hand rises alone.
+    state = start
+    for _ in range(10):
+        state = step(state, up_closed.at[:, 3].set(1.0))
+    assert (np.asarray(state.obs.block_pos)[..., 2] < scene.BLOCK_HALF + 0.005).all()
+
+
+def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held_ones_alone():
+    keys = jax.random.split(jax.random.key(12), 512)
+    reset = lambda **kw: jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, **kw)).reset)(keys)
+    held_only, both = reset(grasp_start_prob=0.3), reset(grasp_start_prob=0.3, pregrasp_start_prob=0.3)
+    at_cube = np.isclose(np.asarray(both.obs.gripper_pos)[:, None], np.asarray(both.obs.block_pos)).all(-1).any(-1)
+    held = np.asarray(both.data.qpos[:, 3] == scene.BLOCK_HALF)
+    pregrasp = at_cube & np.asarray(both.data.qpos[:, 3] == scene.FINGER_OPEN)
+    assert 0.25 < held.mean() < 0.35 and 0.25 < pregrasp.mean() < 0.35, (held.mean(), pregrasp.mean())
+    assert not (held & pregrasp).any()
+    np.testing.assert_array_equal(held, np.asarray(held_only.data.qpos[:, 3] == scene.BLOCK_HALF))
+    free = ~held & ~pregrasp
+    np.testing.assert_allclose(both.obs.gripper_pos[free], np.broadcast_to(scene.GRIPPER_START, (free.sum(), 3)))
+
+
 @pytest.mark.parametrize(
-    ("prob", "height", "message"),
+    ("prob", "height", "pregrasp", "message"),
     [
-        (0.5, -0.1, r"^grasp_start_height must be in \[0, 0.45\]"),
-        (0.5, 0.5, r"^grasp_start_height must be in"),
-        (0.0, 0.2, r"^grasp_start_height lifts the held starts: set grasp_start_prob above 0"),
+        (0.5, -0.1, 0.0, r"^grasp_start_height must be in \[0, 0.45\]"),
+        (0.5, 0.5, 0.0, r"^grasp_start_height must be in"),
+        (0.0, 0.2, 0.0, r"^grasp_start_height lifts the held starts: set grasp_start_prob above 0"),
+        (0.6, 0.0, 0.5, r"^grasp_start_prob \+ pregrasp_start_prob must be at most 1; got 0.6 \+ 0.5"),
+        (0.0, 0.0, 1.5, r"^pregrasp_start_prob must be in \[0, 1\]"),
     ],
 )
-def test_bad_grasp_start_height_is_refused(prob, height, message):
+def test_bad_held_or_pregrasp_starts_are_refused(prob, height, pregrasp, message):
     with pytest.raises(ValueError, match=message):
-        EnvConfig(grasp_start_prob=prob, grasp_start_height=height)
+        EnvConfig(grasp_start_prob=prob, grasp_start_height=height, pregrasp_start_prob=pregrasp)
 
 
 @pytest.mark.parametrize("prob", [-0.1, 1.5])

@@ -118,14 +118,14 @@ def test_sequential_stages_carry_the_agent(tmp_path):
 
 @pytest.mark.parametrize("curriculum", ["sequential", "uniform", "direct"])
 def test_held_starts_are_for_training_only(curriculum):
-    config = TrainConfig(blocks=3, curriculum=curriculum, grasp_start_prob=0.5, grasp_start_height=0.2)
+    starts = dict(grasp_start_prob=0.5, grasp_start_height=0.2, pregrasp_start_prob=0.25)
+    config = TrainConfig(blocks=3, curriculum=curriculum, **starts)
+    no_starts = dict.fromkeys(starts, 0.0)
     for stage in make_stages(config):
-        assert stage.env.grasp_start_prob == 0.5 and stage.eval_env.grasp_start_prob == 0.0
-        assert stage.env.grasp_start_height == 0.2 and stage.eval_env.grasp_start_height == 0.0
-        plain_env = dataclasses.replace(stage.env, grasp_start_prob=0.0, grasp_start_height=0.0, min_active_blocks=None)
-        assert plain_env == stage.eval_env
+        assert all(getattr(stage.env, k) == v and getattr(stage.eval_env, k) == 0.0 for k, v in starts.items())
+        assert dataclasses.replace(stage.env, **no_starts, min_active_blocks=None) == stage.eval_env
         assert stage.env.fewest_active == (1 if curriculum == "uniform" else stage.env.num_blocks)
-    plain = make_stages(dataclasses.replace(config, grasp_start_prob=0.0, grasp_start_height=0.0))
+    plain = make_stages(dataclasses.replace(config, **no_starts))
     assert all(s.env.grasp_start_prob == 0.0 for s in plain)
     if curriculum != "uniform":  # without held starts one env trains and evaluates
         assert all(s.env == s.eval_env for s in plain)

@@ -126,7 +126,8 @@ class StackEnv:
     def reset(self, key: jax.Array) -> State:
         """A new episode: goals from the task's distribution, cubes on the table; with
         probability `config.grasp_start_prob`, one active cube starts in the closed fingers,
-        lifted by U(0, `config.grasp_start_height`)."""
+        lifted by U(0, `config.grasp_start_height`); with `config.pregrasp_start_prob`,
+        between the open fingers on the table."""
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
@@ -136,16 +137,20 @@ class StackEnv:
         block_pos = jnp.where(active[:, None], start, self._parked)  # [N, 3]
         gripper = jnp.asarray(scene.GRIPPER_START, jnp.float32)
         fingers, finger_targets = jnp.full(2, scene.FINGER_OPEN), jnp.full(2, scene.FINGER_OPEN)
-        if self.config.grasp_start_prob > 0:  # static: without it, the keys stay as they were
+        held_prob, pregrasp_prob = self.config.grasp_start_prob, self.config.pregrasp_start_prob
+        if held_prob > 0 or pregrasp_prob > 0:  # static: without them, the keys stay as they were
             key, key_grasp, key_which = jax.random.split(key, 3)
-            held = jax.random.bernoulli(key_grasp, self.config.grasp_start_prob)
+            draw = jax.random.uniform(key_grasp)  # held below held_prob, pre-grasp in the next pregrasp_prob
+            held = draw < held_prob
+            pregrasp = ~held & (draw < held_prob + pregrasp_prob)
             which = jax.random.randint(key_which, (), 0, num_active)
             if self.config.grasp_start_height > 0:  # static, as above
                 key, key_lift = jax.random.split(key)
                 lift = jax.random.uniform(key_lift, (), maxval=self.config.grasp_start_height)
                 block_pos = block_pos.at[which, 2].add(jnp.where(held, lift, 0.0))
-            # Grip site at the cube's centre, pads touching its faces, servos squeezing shut.
-            gripper = jnp.where(held, block_pos[which], gripper)
+            # Grip site at the cube's centre; held: pads touching its faces, servos squeezing
+            # shut; pre-grasp: fingers open around it.
+            gripper = jnp.where(held | pregrasp, block_pos[which], gripper)
             fingers = jnp.where(held, scene.BLOCK_HALF, fingers)
             finger_targets = jnp.where(held, 0.0, finger_targets)
         quat = jnp.broadcast_to(jnp.asarray(IDENTITY_QUAT), (n, 4))
