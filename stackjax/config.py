@@ -280,9 +280,11 @@ class TrainConfig:
     """Continue from the latest checkpoint in --run-dir."""
     max_minutes: float | None = None
     """Stop this process after this many minutes of wall-clock, saving a checkpoint after
-    the running chunk (a time-boxed or preemptible segment); continue with --resume."""
+    the running chunk and its evaluation if one is due (a time-boxed or preemptible
+    segment); continue with --resume."""
     eval_every: int = 2_000_000
-    """Env steps between evaluations (and checkpoints)."""
+    """Env steps between evaluations (and checkpoints) within a stage, rounded up to whole
+    chunks."""
     eval_episodes: int = 100
     """Episodes per evaluation, run in parallel with the deterministic policy."""
     advance_threshold: float = 0.8

@@ -361,7 +361,11 @@ class _Run:
             f"stage {progress.stage + 1}/{len(self.stages)} {stage.name}: compiled in {compile_s:.1f} s"
         )
         self._log("stage", stage, compile_s=compile_s)
-        since_eval = progress.stage_env_steps % config.eval_every
+        # Evaluations fall on whole chunks, every `period` env steps of the stage, so a
+        # resumed stage keeps its uncut schedule.
+        per_chunk = trainer.env_steps_per_chunk
+        period = per_chunk * -(-config.eval_every // per_chunk)
+        since_eval = progress.stage_env_steps % period
         while True:
             start = time.perf_counter()
             state, metrics = chunk(state)
@@ -375,18 +379,20 @@ class _Run:
             record = _train_record(metrics, seconds, trainer)
             self._log("train", stage, **record)
             self.logger.progress(progress.env_steps, stage.name, record["env_steps_per_s"], progress.last_success)
-            if stop.requested or self.out_of_time():
-                self.stopped = True
-                self.save()
-                self.logger.message(f"stopped: checkpoint at {progress.env_steps:,} env steps in {self.run_dir}")
-                return
             budget_spent = progress.env_steps >= config.total_steps
-            if since_eval >= config.eval_every or budget_spent:
+            evaluated = since_eval >= period or budget_spent
+            if evaluated:  # before a stop, so that a segment's end loses no evaluation
                 since_eval = 0
                 advanced = self._evaluate(stage, evaluate, jax.random.fold_in(key_eval, progress.evals))
                 self.save()
                 if advanced or progress.done:
                     return
+            if stop.requested or self.out_of_time():
+                self.stopped = True
+                if not evaluated:
+                    self.save()
+                self.logger.message(f"stopped: checkpoint at {progress.env_steps:,} env steps in {self.run_dir}")
+                return
             if budget_spent:
                 return
 

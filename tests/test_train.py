@@ -295,6 +295,20 @@ def test_max_minutes_ends_the_segment_after_one_chunk_with_a_checkpoint(tmp_path
     checkpointer.close()
 
 
+def test_a_run_cut_into_one_chunk_segments_evaluates_where_an_uncut_run_does(tmp_path):
+    """Evaluations every 2 chunks + 1 env step fall on every third chunk; a segment that
+    ends on one evaluates before it stops, and the resumed ones keep the schedule."""
+    chunk = NUM_ENVS * CHUNK_STEPS
+    for segment in range(6):
+        config = tiny_config(
+            tmp_path / "run", 6 * chunk, resume=segment > 0, eval_every=2 * chunk + 1, max_minutes=1e-6
+        )
+        summary = train_lib.train(config, make_env=reach_envs)
+        assert summary["env_steps"] == (segment + 1) * chunk
+    evals = [r["env_steps"] for r in read_metrics(tmp_path / "run") if r["kind"] == "eval"]
+    assert evals == [3 * chunk, 6 * chunk]
+
+
 def test_help_documents_every_flag(capsys):
     with pytest.raises(SystemExit) as exit:
         train_lib.main(["--help"])
