@@ -27,17 +27,31 @@ AIR_HEIGHT = 0.45  # m: pick-and-place's highest air goal above the table (SPEC 
 TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
 
 
-def require_grasp_start(prob: float, height: float, pregrasp_prob: float) -> None:
-    """ValueError unless held and pre-grasp starts have probabilities summing to at most
-    1 and the held ones a lift in [0, AIR_HEIGHT] m."""
-    require_probability("grasp_start_prob", prob)
-    require_probability("pregrasp_start_prob", pregrasp_prob)
-    if prob + pregrasp_prob > 1.0:
-        raise ValueError(f"grasp_start_prob + pregrasp_start_prob must be at most 1; got {prob} + {pregrasp_prob}")
-    if not 0.0 <= height <= AIR_HEIGHT:
-        raise ValueError(f"grasp_start_height must be in [0, {AIR_HEIGHT:g}]; got {height!r}")
-    if height > 0 and prob == 0:
-        raise ValueError("grasp_start_height lifts the held starts: set grasp_start_prob above 0 too")
+@dataclasses.dataclass(frozen=True)
+class StartConfig:
+    """How training episodes may start closer to a grasp than the free start (HER's
+    pick-and-place exploration aid); evaluation always starts free."""
+
+    grasp_start_prob: float = 0.0
+    """Share of training episodes that start with a random active cube held in the
+    closed fingers where it lies."""
+    grasp_start_height: float = 0.0
+    """Held starts lift the cube and hand straight up by U(0, this) m (at most 0.45), so
+    that their hindsight goals lie in the air."""
+    pregrasp_start_prob: float = 0.0
+    """Share of training episodes that start instead with the open fingers around an
+    active cube on the table, the grip site at its centre: one close away from held."""
+
+    def __post_init__(self):
+        prob, pregrasp_prob, height = self.grasp_start_prob, self.pregrasp_start_prob, self.grasp_start_height
+        require_probability("grasp_start_prob", prob)
+        require_probability("pregrasp_start_prob", pregrasp_prob)
+        if prob + pregrasp_prob > 1.0:
+            raise ValueError(f"grasp_start_prob + pregrasp_start_prob must be at most 1; got {prob} + {pregrasp_prob}")
+        if not 0.0 <= height <= AIR_HEIGHT:
+            raise ValueError(f"grasp_start_height must be in [0, {AIR_HEIGHT:g}]; got {height!r}")
+        if height > 0 and prob == 0:
+            raise ValueError("grasp_start_height lifts the held starts: set grasp_start_prob above 0 too")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -108,15 +122,8 @@ class EnvConfig:
     [min_active_blocks, num_blocks] and parks the rest off the table (uniform curriculum)."""
     impl: Impl = "jax"
     """MJX implementation: jax (CPU and GPU) or warp (GPU, needs the mujoco-mjx[warp] extra)."""
-    grasp_start_prob: float = 0.0
-    """Probability that an episode starts with one active cube, picked at random, held
-    in the closed fingers where it lies (HER's pick-and-place exploration aid)."""
-    grasp_start_height: float = 0.0
-    """Held starts lift the held cube and the hand straight up by U(0, this) m, so that
-    hindsight goals cover the air (0: it starts where it lies on the table)."""
-    pregrasp_start_prob: float = 0.0
-    """Probability that an episode starts instead with the open fingers around an active
-    cube on the table, the grip site at its centre: one close away from a held start."""
+    starts: StartConfig = StartConfig()
+    """Held and pre-grasp starts (none: every episode starts free)."""
     air_height: float = AIR_HEIGHT
     """Pick-and-place: the highest an air goal is lifted above the table, in m (the
     original's 0.45; lower values make a curriculum over the lift)."""
@@ -131,7 +138,6 @@ class EnvConfig:
         require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
         require_in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
-        require_grasp_start(self.grasp_start_prob, self.grasp_start_height, self.pregrasp_start_prob)
         need = TASK_MIN_BLOCKS[self.task]
         if self.fewest_active < need:
             raise ValueError(
@@ -301,14 +307,6 @@ class TrainConfig:
     """Stop when the final stage's evaluation success reaches --advance-threshold."""
     impl: Impl = "jax"
     """MJX implementation: jax or warp."""
-    grasp_start_prob: float = 0.0
-    """Share of training episodes that start with a random active cube held in the
-    closed fingers (the HER paper's aid for pick-and-place); evaluation never does."""
-    grasp_start_height: float = 0.0
-    """Held starts lift the cube and hand straight up by U(0, this) m (at most 0.45)."""
-    pregrasp_start_prob: float = 0.0
-    """Share of training episodes that start with the open fingers around a cube on the
-    table (a pre-grasp: closing and lifting are left to the policy)."""
     progress: bool = True
     """Show a progress bar."""
     preset: Preset | None = None
@@ -316,6 +314,8 @@ class TrainConfig:
     device's own."""
     agent: Annotated[AgentConfig, tyro.conf.OmitArgPrefixes] = AgentConfig()
     """The agent."""
+    starts: Annotated[StartConfig, tyro.conf.OmitArgPrefixes] = StartConfig()
+    """Held and pre-grasp starts of every stage's training episodes."""
     physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig()
     """The simulated scene of every stage (evaluation of the checkpoints uses it too)."""
     buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(capacity=10_000_000)
@@ -343,7 +343,6 @@ class TrainConfig:
         if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
             raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")
         require_probability("advance_threshold", self.advance_threshold)
-        require_grasp_start(self.grasp_start_prob, self.grasp_start_height, self.pregrasp_start_prob)
         require_not_file("run_dir", self.run_dir)
         longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
         if self.buffer.capacity < longest:

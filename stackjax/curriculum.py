@@ -31,13 +31,8 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     )
 
     def stage(name, base, **train_only):
-        """Evaluation in `base`; training in `base` with `train_only` and the held starts."""
-        starts = dict(
-            grasp_start_prob=config.grasp_start_prob,
-            grasp_start_height=config.grasp_start_height,
-            pregrasp_start_prob=config.pregrasp_start_prob,
-        )
-        train_env = dataclasses.replace(base, **starts, **train_only)
+        """Evaluation in `base`; training in `base` with `train_only` and the held and pre-grasp starts."""
+        train_env = dataclasses.replace(base, starts=config.starts, **train_only)
         return Stage(name, train_env, base)
 
     if config.curriculum == "direct":

@@ -6,7 +6,7 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
-from stackjax.config import EnvConfig, PhysicsConfig
+from stackjax.config import EnvConfig, PhysicsConfig, StartConfig
 from stackjax.env import scene
 from stackjax.env.reward import compute_reward
 from stackjax.env.stack import (
@@ -155,7 +155,7 @@ def test_finger_ramp_outside_0_1_is_refused(ramp):
 
 
 def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper():
-    config = EnvConfig(task="pick_and_place", num_blocks=2, grasp_start_prob=1.0)
+    config = EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=1.0))
     env = StackEnv(config)
     state = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.key(7), B))
     grip, blocks = np.asarray(state.obs.gripper_pos), np.asarray(state.obs.block_pos)
@@ -184,7 +184,9 @@ def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper():
 
 def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing():
     keys = jax.random.split(jax.random.key(8), 256)
-    reset = lambda prob: jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, grasp_start_prob=prob)).reset)
+    reset = lambda prob: jax.vmap(
+        StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=prob))).reset
+    )
     plain, half = reset(0.0)(keys), reset(0.5)(keys)
     held = np.asarray(half.data.qpos[:, 3] == scene.BLOCK_HALF)  # [256]
     assert 0.4 < held.mean() < 0.6, held.mean()
@@ -202,9 +204,9 @@ def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing
 
 def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up():
     keys = jax.random.split(jax.random.key(9), 64)
-    config = EnvConfig(task="pick_and_place", num_blocks=2, grasp_start_prob=1.0)
+    config = EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=1.0))
     on_table = jax.vmap(StackEnv(config).reset)(keys)
-    env = StackEnv(dataclasses.replace(config, grasp_start_height=0.3))
+    env = StackEnv(dataclasses.replace(config, starts=StartConfig(grasp_start_prob=1.0, grasp_start_height=0.3)))
     lifted = jax.jit(jax.vmap(env.reset))(keys)
     blocks, table_blocks = np.asarray(lifted.obs.block_pos), np.asarray(on_table.obs.block_pos)
     held = np.argmin(np.linalg.norm(table_blocks - np.asarray(on_table.obs.gripper_pos)[:, None], axis=-1), axis=1)
@@ -227,7 +229,7 @@ def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up()
 
 
 def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts():
-    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, pregrasp_start_prob=1.0))
+    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(pregrasp_start_prob=1.0)))
     reset, step = jax.jit(jax.vmap(env.reset)), jax.jit(jax.vmap(env.step))
     start = reset(jax.random.split(jax.random.key(10), B))
     grip, blocks = np.asarray(start.obs.gripper_pos), np.asarray(start.obs.block_pos)
@@ -253,7 +255,9 @@ def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(
 
 def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held_ones_alone():
     keys = jax.random.split(jax.random.key(12), 512)
-    reset = lambda **kw: jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, **kw)).reset)(keys)
+    reset = lambda **kw: jax.vmap(
+        StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(**kw))).reset
+    )(keys)
     held_only, both = reset(grasp_start_prob=0.3), reset(grasp_start_prob=0.3, pregrasp_start_prob=0.3)
     at_cube = np.isclose(np.asarray(both.obs.gripper_pos)[:, None], np.asarray(both.obs.block_pos)).all(-1).any(-1)
     held = np.asarray(both.data.qpos[:, 3] == scene.BLOCK_HALF)
@@ -277,10 +281,10 @@ def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held
 )
 def test_bad_held_or_pregrasp_starts_are_refused(prob, height, pregrasp, message):
     with pytest.raises(ValueError, match=message):
-        EnvConfig(grasp_start_prob=prob, grasp_start_height=height, pregrasp_start_prob=pregrasp)
+        StartConfig(grasp_start_prob=prob, grasp_start_height=height, pregrasp_start_prob=pregrasp)
 
 
 @pytest.mark.parametrize("prob", [-0.1, 1.5])
 def test_grasp_start_prob_outside_0_1_is_refused(prob):
     with pytest.raises(ValueError, match=r"^grasp_start_prob must be in \[0, 1\]"):
-        EnvConfig(grasp_start_prob=prob)
+        StartConfig(grasp_start_prob=prob)

@@ -21,7 +21,7 @@ import pytest
 from stackjax import train as train_lib
 from stackjax.checkpoint import Checkpointer
 from stackjax.cli import parse_or_exit
-from stackjax.config import AgentConfig, BufferConfig, PhysicsConfig, TrainConfig
+from stackjax.config import AgentConfig, BufferConfig, PhysicsConfig, StartConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.reach import PointReach
 from stackjax.logger import read_metrics
@@ -118,15 +118,14 @@ def test_sequential_stages_carry_the_agent(tmp_path):
 
 @pytest.mark.parametrize("curriculum", ["sequential", "uniform", "direct"])
 def test_held_starts_are_for_training_only(curriculum):
-    starts = dict(grasp_start_prob=0.5, grasp_start_height=0.2, pregrasp_start_prob=0.25)
-    config = TrainConfig(blocks=3, curriculum=curriculum, **starts)
-    no_starts = dict.fromkeys(starts, 0.0)
+    starts = StartConfig(grasp_start_prob=0.5, grasp_start_height=0.2, pregrasp_start_prob=0.25)
+    config = TrainConfig(blocks=3, curriculum=curriculum, starts=starts)
     for stage in make_stages(config):
-        assert all(getattr(stage.env, k) == v and getattr(stage.eval_env, k) == 0.0 for k, v in starts.items())
-        assert dataclasses.replace(stage.env, **no_starts, min_active_blocks=None) == stage.eval_env
+        assert stage.env.starts == starts and stage.eval_env.starts == StartConfig()
+        assert dataclasses.replace(stage.env, starts=StartConfig(), min_active_blocks=None) == stage.eval_env
         assert stage.env.fewest_active == (1 if curriculum == "uniform" else stage.env.num_blocks)
-    plain = make_stages(dataclasses.replace(config, **no_starts))
-    assert all(s.env.grasp_start_prob == 0.0 for s in plain)
+    plain = make_stages(dataclasses.replace(config, starts=StartConfig()))
+    assert all(s.env.starts == StartConfig() for s in plain)
     if curriculum != "uniform":  # without held starts one env trains and evaluates
         assert all(s.env == s.eval_env for s in plain)
 

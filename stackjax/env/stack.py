@@ -125,9 +125,9 @@ class StackEnv:
 
     def reset(self, key: jax.Array) -> State:
         """A new episode: goals from the task's distribution, cubes on the table; with
-        probability `config.grasp_start_prob`, one active cube starts in the closed fingers,
-        lifted by U(0, `config.grasp_start_height`); with `config.pregrasp_start_prob`,
-        between the open fingers on the table."""
+        probability `config.starts.grasp_start_prob`, one active cube starts in the closed
+        fingers, lifted by U(0, `grasp_start_height`); with `pregrasp_start_prob`, between
+        the open fingers on the table."""
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
@@ -137,16 +137,17 @@ class StackEnv:
         block_pos = jnp.where(active[:, None], start, self._parked)  # [N, 3]
         gripper = jnp.asarray(scene.GRIPPER_START, jnp.float32)
         fingers, finger_targets = jnp.full(2, scene.FINGER_OPEN), jnp.full(2, scene.FINGER_OPEN)
-        held_prob, pregrasp_prob = self.config.grasp_start_prob, self.config.pregrasp_start_prob
+        starts = self.config.starts
+        held_prob, pregrasp_prob = starts.grasp_start_prob, starts.pregrasp_start_prob
         if held_prob > 0 or pregrasp_prob > 0:  # static: without them, the keys stay as they were
             key, key_grasp, key_which = jax.random.split(key, 3)
             draw = jax.random.uniform(key_grasp)  # held below held_prob, pre-grasp in the next pregrasp_prob
             held = draw < held_prob
             pregrasp = ~held & (draw < held_prob + pregrasp_prob)
             which = jax.random.randint(key_which, (), 0, num_active)
-            if self.config.grasp_start_height > 0:  # static, as above
+            if starts.grasp_start_height > 0:  # static, as above
                 key, key_lift = jax.random.split(key)
-                lift = jax.random.uniform(key_lift, (), maxval=self.config.grasp_start_height)
+                lift = jax.random.uniform(key_lift, (), maxval=starts.grasp_start_height)
                 block_pos = block_pos.at[which, 2].add(jnp.where(held, lift, 0.0))
             # Grip site at the cube's centre; held: pads touching its faces, servos squeezing
             # shut; pre-grasp: fingers open around it.

@@ -12,12 +12,14 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from stackjax.config import EnvConfig, PhysicsConfig
+from stackjax.config import EnvConfig, PhysicsConfig, StartConfig
 from stackjax.env.stack import StackEnv
 
 E = 32  # cubes
 for kp in [float(x) for x in sys.argv[1].split(",")]:
-    config = EnvConfig("pick_and_place", 1, 6, physics=PhysicsConfig(finger_kp=kp), grasp_start_prob=1.0)
+    config = EnvConfig(
+        "pick_and_place", 1, 6, physics=PhysicsConfig(finger_kp=kp), starts=StartConfig(grasp_start_prob=1.0)
+    )
     env = StackEnv(config, num_worlds=E)
     reset, step = jax.jit(jax.vmap(env.reset)), jax.jit(jax.vmap(env.step))
     keys = jax.random.split(jax.random.key(0), E)

@@ -10,14 +10,17 @@ import sys
 import jax
 import numpy as np
 
-from stackjax.config import EnvConfig
+from stackjax.config import EnvConfig, StartConfig
 from stackjax.env.stack import StackEnv
 from stackjax.evaluate import load_policy, make_evaluator, trained_physics
 
 sac, agent, trained = load_policy(sys.argv[1], 1)
 physics = trained_physics(trained)
 E = 64  # episodes
-env = StackEnv(EnvConfig("pick_and_place", 1, sac.num_slots, physics=physics, grasp_start_prob=1.0), num_worlds=E)
+env = StackEnv(
+    EnvConfig("pick_and_place", 1, sac.num_slots, physics=physics, starts=StartConfig(grasp_start_prob=1.0)),
+    num_worlds=E,
+)
 for deterministic in (True, False):
     result = jax.device_get(jax.jit(make_evaluator(env, sac, E, deterministic, True))(agent, jax.random.key(5)))
     z, qpos = result["block_pos"][:, :, 0, 2], result["qpos"]  # [T, E], [T, E, nq]

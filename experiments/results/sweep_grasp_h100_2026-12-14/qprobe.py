@@ -12,7 +12,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from stackjax.config import EnvConfig
+from stackjax.config import EnvConfig, StartConfig
 from stackjax.env import scene
 from stackjax.env.goals import has_lifted_goal
 from stackjax.env.stack import StackEnv
@@ -25,7 +25,9 @@ physics = trained_physics(trained)
 
 
 def make_env(grasp_start_prob):
-    config = EnvConfig("pick_and_place", 1, sac.num_slots, physics=physics, grasp_start_prob=grasp_start_prob)
+    config = EnvConfig(
+        "pick_and_place", 1, sac.num_slots, physics=physics, starts=StartConfig(grasp_start_prob=grasp_start_prob)
+    )
     return StackEnv(config, num_worlds=E)
 
 

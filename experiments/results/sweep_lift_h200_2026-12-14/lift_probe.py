@@ -12,7 +12,7 @@ import sys
 import jax
 import numpy as np
 
-from stackjax.config import EnvConfig
+from stackjax.config import EnvConfig, StartConfig
 from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import StackEnv
 from stackjax.evaluate import load_policy, make_evaluator, trained_physics
@@ -25,7 +25,9 @@ for run in sys.argv[1:]:
     physics = trained_physics(trained)
     line = [run.rstrip("/").split("/")[-1]]
     for held in (0.0, 1.0):
-        config = EnvConfig("pick_and_place", 1, sac.num_slots, physics=physics, grasp_start_prob=held)
+        config = EnvConfig(
+            "pick_and_place", 1, sac.num_slots, physics=physics, starts=StartConfig(grasp_start_prob=held)
+        )
         env = StackEnv(config, num_worlds=E)
         result = jax.device_get(jax.jit(make_evaluator(env, sac, E, True, True))(agent, jax.random.key(21)))
         lift = result["goals"][:, 0, 2] - BLOCK_HALF  # [E]
