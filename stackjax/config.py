@@ -34,7 +34,7 @@ class StartConfig:
 
     grasp_start_prob: float = 0.0
     """Share of training episodes that start with a random active cube held in the
-    closed fingers where it lies."""
+    closed fingers (where it lies, unless grasp_start_height lifts it)."""
     grasp_start_height: float = 0.0
     """Held starts lift the cube and hand straight up by U(0, this) m (at most 0.45), so
     that their hindsight goals lie in the air."""
@@ -47,11 +47,13 @@ class StartConfig:
         require_probability("grasp_start_prob", prob)
         require_probability("pregrasp_start_prob", pregrasp_prob)
         if prob + pregrasp_prob > 1.0:
-            raise ValueError(f"grasp_start_prob + pregrasp_start_prob must be at most 1; got {prob} + {pregrasp_prob}")
+            raise ValueError(
+                f"grasp_start_prob + --pregrasp-start-prob must be at most 1; got {prob} + {pregrasp_prob}"
+            )
         if not 0.0 <= height <= AIR_HEIGHT:
             raise ValueError(f"grasp_start_height must be in [0, {AIR_HEIGHT:g}]; got {height!r}")
         if height > 0 and prob == 0:
-            raise ValueError("grasp_start_height lifts the held starts: set grasp_start_prob above 0 too")
+            raise ValueError("grasp_start_height lifts the held starts: set --grasp-start-prob above 0 too")
 
 
 @dataclasses.dataclass(frozen=True)

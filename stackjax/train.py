@@ -265,7 +265,7 @@ class TrainingDiverged(RuntimeError):
 
 class StopRequest:
     """SIGINT / SIGTERM set a flag; the loop saves a checkpoint after the running chunk
-    and returns."""
+    (and its evaluation, if one is due) and returns."""
 
     def __init__(self):
         self.requested = False
@@ -380,20 +380,18 @@ class _Run:
             self._log("train", stage, **record)
             self.logger.progress(progress.env_steps, stage.name, record["env_steps_per_s"], progress.last_success)
             budget_spent = progress.env_steps >= config.total_steps
-            evaluated = since_eval >= period or budget_spent
-            if evaluated:  # before a stop, so that a segment's end loses no evaluation
-                since_eval = 0
+            evaluated = advanced = False
+            if since_eval >= period or budget_spent:  # before a stop, so that a segment's end loses no evaluation
+                since_eval, evaluated = 0, True
                 advanced = self._evaluate(stage, evaluate, jax.random.fold_in(key_eval, progress.evals))
                 self.save()
-                if advanced or progress.done:
-                    return
-            if stop.requested or self.out_of_time():
-                self.stopped = True
+            if (stop.requested or self.out_of_time()) and not progress.done:
+                self.stopped = True  # also when the evaluation just advanced: the next stage waits for --resume
                 if not evaluated:
                     self.save()
                 self.logger.message(f"stopped: checkpoint at {progress.env_steps:,} env steps in {self.run_dir}")
                 return
-            if budget_spent:
+            if advanced or progress.done or budget_spent:
                 return
 
     def _check_health(self, metrics: dict) -> None:

@@ -148,6 +148,16 @@ def test_finger_ramp_maps_the_gripper_action_to_finger_targets(ramp, grip_action
         np.testing.assert_allclose(new[:3], ctrl[:3], atol=1e-7)  # the gripper target stays
 
 
+def test_pad_friction_sets_the_pads_alone():
+    default, grippy = (
+        StackEnv(EnvConfig(num_blocks=2, physics=PhysicsConfig(pad_friction=f))).mj_model for f in (1, 2)
+    )
+    for pad in ("pad_left", "pad_right"):
+        assert default.geom(pad).friction[0] == 1.0 and grippy.geom(pad).friction[0] == 2.0
+    for geom in ("block0", "block1", "table"):
+        np.testing.assert_array_equal(grippy.geom(geom).friction, default.geom(geom).friction)
+
+
 @pytest.mark.parametrize("ramp", [0.0, -0.1, 1.5])
 def test_finger_ramp_outside_0_1_is_refused(ramp):
     with pytest.raises(ValueError, match=r"^finger_ramp must be"):
@@ -274,8 +284,8 @@ def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held
     [
         (0.5, -0.1, 0.0, r"^grasp_start_height must be in \[0, 0.45\]"),
         (0.5, 0.5, 0.0, r"^grasp_start_height must be in"),
-        (0.0, 0.2, 0.0, r"^grasp_start_height lifts the held starts: set grasp_start_prob above 0"),
-        (0.6, 0.0, 0.5, r"^grasp_start_prob \+ pregrasp_start_prob must be at most 1; got 0.6 \+ 0.5"),
+        (0.0, 0.2, 0.0, r"^grasp_start_height lifts the held starts: set --grasp-start-prob above 0"),
+        (0.6, 0.0, 0.5, r"^grasp_start_prob \+ --pregrasp-start-prob must be at most 1; got 0.6 \+ 0.5"),
         (0.0, 0.0, 1.5, r"^pregrasp_start_prob must be in \[0, 1\]"),
     ],
 )

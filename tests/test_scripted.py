@@ -53,11 +53,13 @@ def cli(*args):
 
 def test_cli_prints_one_json_object():
     done = cli(
-        "--task", "pick_and_place", "--blocks", "1", "--episodes", "4", "--num-envs", "4", "--seed", "2", "--json"
-    )
+        "--task", "pick_and_place", "--blocks", "1", "--episodes", "4", "--num-envs", "4", "--seed", "2", "--json",
+        "--finger-kp", "400",
+    )  # fmt: skip
     assert done.returncode == 0, done.stderr
     result = json.loads(done.stdout)
     for key in ("task", "blocks", "episodes", "success_rate", "mean_blocks_placed"):
         assert key in result
     assert result["task"] == "pick_and_place" and result["blocks"] == 1 and result["episodes"] == 4
     assert 0.0 <= result["success_rate"] <= 1.0
+    assert result["physics"]["finger_kp"] == 400.0 and result["physics"]["pad_friction"] == 1.0

@@ -308,6 +308,19 @@ def test_a_run_cut_into_one_chunk_segments_evaluates_where_an_uncut_run_does(tmp
     assert evals == [3 * chunk, 6 * chunk]
 
 
+def test_a_stop_after_an_evaluation_that_advances_waits_for_resume_in_the_next_stage(tmp_path):
+    chunk = NUM_ENVS * CHUNK_STEPS
+    config = tiny_config(
+        tmp_path / "run", 100 * chunk, curriculum="sequential", advance_threshold=0.0, max_minutes=1e-6
+    )
+    summary = train_lib.train(config, make_env=reach_envs)
+    assert summary["stopped"] and not summary["done"] and summary["env_steps"] == chunk
+    checkpointer = Checkpointer(tmp_path / "run" / "checkpoints")
+    _, _, meta = checkpointer.restore(train_lib.SAC(AgentConfig(mp_rounds=1), SLOTS).init(jax.random.key(5)))
+    checkpointer.close()
+    assert meta["progress"]["stage"] == 1 and meta["progress"]["env_steps"] == chunk
+
+
 def test_help_documents_every_flag(capsys):
     with pytest.raises(SystemExit) as exit:
         train_lib.main(["--help"])
@@ -315,7 +328,8 @@ def test_help_documents_every_flag(capsys):
     text = capsys.readouterr().out
     for flag in ["--curriculum", "--arch", "--mp-rounds", "--num-envs", "--batch-size", "--updates-per-step",
                  "--total-steps", "--seed", "--run-dir", "--resume", "--eval-every", "--eval-episodes",
-                 "--advance-threshold", "--preset", "--max-minutes", "--devices"]:  # fmt: skip
+                 "--advance-threshold", "--preset", "--max-minutes", "--devices", "--grasp-start-prob",
+                 "--grasp-start-height", "--pregrasp-start-prob", "--pad-friction", "--finger-kp"]:  # fmt: skip
         assert flag in text, flag
     assert "Parallel environments" in text  # field docstrings are the help
 
