@@ -29,6 +29,7 @@ from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, PhysicsConfig, Task
 from stackjax.env.goals import has_lifted_goal
+from stackjax.env.reward import DELTA
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.provenance import device_name, utc_now, versions
 
@@ -43,7 +44,8 @@ def make_evaluator(
     record: bool = False,
 ) -> Callable[[SACState, jax.Array], dict]:
     """A pure function (agent, key) -> {"success" [E] bool, "blocks_placed" [E],
-    "lifted_goal" [E] bool (`has_lifted_goal`)} over one episode in each of
+    "lifted_goal" [E] bool (`has_lifted_goal`), "high_goal" [E] bool (a goal more than
+    DELTA up, out of a pushed cube's reach)} over one episode in each of
     `num_episodes` parallel envs. With `record`, also every
     episode's trajectory, for videos, failure modes and attention maps: the
     observation before each step "obs" [T, E, ...] and its joint positions "qpos"
@@ -68,6 +70,7 @@ def make_evaluator(
         _, (success, placed, trajectory) = jax.lax.scan(body, state, steps)
         result = {"success": success[-1], "blocks_placed": placed[-1]}  # [E], [E]
         result["lifted_goal"] = has_lifted_goal(state.obs.goal, state.obs.mask)  # [E]
+        result["high_goal"] = has_lifted_goal(state.obs.goal, state.obs.mask, min_lift=DELTA)  # [E]
         if record:
             obs, qpos, block_pos = trajectory
             result |= {"obs": obs, "qpos": qpos, "block_pos": block_pos, "placed": placed}
@@ -106,13 +109,13 @@ def run_episodes(
 
 def summarize(result: dict) -> dict:
     """Host-side success rate and mean blocks placed of an evaluator's output, and the
-    success rates of its episodes whose goals all rest on the table and of those with a
-    goal above it (each only where there are such episodes): a pick-and-place policy
-    that pushes but cannot yet lift scores about 1 and 0.1 (air goals lifted by less
-    than the 5 cm tolerance can be pushed to)."""
-    success, lifted = np.asarray(result["success"]), np.asarray(result["lifted_goal"])
+    success rates of its episodes whose goals all rest on the table, of those with a
+    goal above it, and of those with a goal more than DELTA up (each only where there
+    are such episodes): a pick-and-place policy that pushes but cannot yet lift scores
+    about 1, 0.1 and 0 (air goals lifted by less than the 5 cm tolerance can be pushed to)."""
+    success, lifted, high = (np.asarray(result[k]) for k in ("success", "lifted_goal", "high_goal"))
     summary = {"success_rate": float(np.mean(success)), "mean_blocks_placed": float(np.mean(result["blocks_placed"]))}
-    for name, episodes in (("table_goals", ~lifted), ("lifted_goals", lifted)):
+    for name, episodes in (("table_goals", ~lifted), ("lifted_goals", lifted), ("high_goals", high)):
         if episodes.any():
             summary[f"success_{name}"] = float(np.mean(success[episodes]))
     return summary

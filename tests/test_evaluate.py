@@ -89,12 +89,15 @@ def test_summary_splits_success_by_whether_a_goal_is_lifted():
         "success": np.array([True, True, False, True, False]),
         "blocks_placed": np.array([1, 1, 0, 1, 0]),
         "lifted_goal": np.array([False, False, True, True, True]),
+        "high_goal": np.array([False, False, True, False, True]),  # episode 3's goal is pushable
     }
     summary = summarize(result)
     assert summary["success_rate"] == 0.6 and summary["mean_blocks_placed"] == 0.6
     assert summary["success_table_goals"] == 1.0 and summary["success_lifted_goals"] == 1 / 3
+    assert summary["success_high_goals"] == 0.0
     only_lifted = summarize({k: v[2:] for k, v in result.items()})
     assert "success_table_goals" not in only_lifted and only_lifted["success_lifted_goals"] == 1 / 3
+    assert "success_high_goals" not in summarize({k: v[:2] for k, v in result.items()})
 
 
 def test_policy_env_plays_in_the_physics_the_policy_was_trained_with():

@@ -85,6 +85,10 @@ def test_pick_and_place_lifts_block_zero_half_the_time():
     # a lifted goal in a masked slot does not count; every tower of 2 has one above the table
     assert not goals.has_lifted_goal(goal, mask & np.array([False, True])).any()
     assert goals.has_lifted_goal(sample("tower", 2, 2)[0], mask).all()
+    # goals more than 5 cm up need a grasp: a share of the lifted ones, none on the table
+    high = np.asarray(goals.has_lifted_goal(goal, mask, min_lift=0.05))
+    np.testing.assert_array_equal(high, goal[:, 0, 2] > BLOCK_HALF + 0.05)
+    assert high.any() and (lifted[high]).all() and high.sum() < lifted.sum()
 
 
 @pytest.mark.parametrize(("n", "towers"), [(3, 2), (5, 2), (6, 3), (9, 3)])

@@ -141,11 +141,12 @@ def sample_goals(task: str, key, num_active, num_slots: int, air_height: float =
     return GOAL_SAMPLERS[task](key, num_active, num_slots)
 
 
-def has_lifted_goal(goal: jax.Array, mask: jax.Array) -> jax.Array:
-    """Whether an episode's goals [..., K, 3] put some active cube above the table (in
-    the air, or on another cube) [...]. In pick-and-place, most such goals need a grasp:
-    one lifted by less than the 5 cm tolerance can still be reached by pushing."""
-    return jnp.any(mask & (goal[..., 2] > BLOCK_HALF + 1e-3), axis=-1)
+def has_lifted_goal(goal: jax.Array, mask: jax.Array, min_lift: float = 1e-3) -> jax.Array:
+    """Whether an episode's goals [..., K, 3] put some active cube more than `min_lift` m
+    above the table (in the air, or on another cube) [...]. In pick-and-place, a goal
+    lifted by less than the 5 cm tolerance can still be met by pushing the cube under it;
+    `min_lift=DELTA` keeps only the goals that need a grasp."""
+    return jnp.any(mask & (goal[..., 2] > BLOCK_HALF + min_lift), axis=-1)
 
 
 def table_goal_count(task: str, num_blocks: int) -> int:
