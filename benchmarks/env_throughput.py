@@ -17,15 +17,17 @@ import os
 import pathlib
 import sys
 import time
+from typing import Annotated
 
 import jax
 import jax.numpy as jnp
 import mujoco
 import numpy as np
+import tyro
 from mujoco import rollout
 
 from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
-from stackjax.config import IMPLS, MAX_BLOCKS, EnvConfig
+from stackjax.config import IMPLS, MAX_BLOCKS, EnvConfig, PhysicsConfig
 from stackjax.env.stack import ACTION_SIZE, StackEnv, require_impl
 from stackjax.provenance import device_name, utc_now, versions, write_rows
 
@@ -52,6 +54,8 @@ class Args:
     """Goal distribution of the envs (affects only resets)."""
     seed: int = 0
     """Random seed for resets and actions."""
+    physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig()
+    """The simulated scene (MJX and C MuJoCo alike)."""
     out: pathlib.Path | None = None
     """Write the JSON rows here."""
 
@@ -128,11 +132,13 @@ def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
     threads = os.cpu_count() or 1
     common = {"date": utc_now(), "versions": versions(), "task": args.task, "command": " ".join(sys.argv)}
+    common["physics"] = dataclasses.asdict(args.physics)
     rows = []
     for blocks in args.blocks:
         for impl in args.impls:
             for num_envs in args.num_envs:
-                env = StackEnv(EnvConfig(task=args.task, num_blocks=blocks, impl=impl), num_worlds=num_envs)
+                config = EnvConfig(task=args.task, num_blocks=blocks, impl=impl, physics=args.physics)
+                env = StackEnv(config, num_worlds=num_envs)
                 rate, compile_s, pool_use = measure_mjx(env, num_envs, args.steps, args.seed)
                 rows.append(
                     {
@@ -149,7 +155,7 @@ def main(argv: list[str] | None = None) -> None:
                 )
                 report(rows, args.out)
         if args.cpu:
-            env = StackEnv(EnvConfig(task=args.task, num_blocks=blocks))
+            env = StackEnv(EnvConfig(task=args.task, num_blocks=blocks, physics=args.physics))
             rate = measure_cpu(env, args.cpu_envs, args.cpu_steps, args.seed, threads)
             rows.append(
                 {

@@ -15,9 +15,12 @@ import os
 import pathlib
 import subprocess
 import sys
+from typing import Annotated
+
+import tyro
 
 from stackjax.cli import parse_or_exit, require_one_of, require_positive
-from stackjax.config import IMPLS, parse_cases
+from stackjax.config import IMPLS, PhysicsConfig, parse_cases
 from stackjax.provenance import utc_now, write_rows
 
 DEFAULT_CASES = (
@@ -52,14 +55,17 @@ class Args:
     """Cases run at the same time."""
     impl: str = "jax"
     """MJX implementation: jax or warp."""
+    physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig()
+    """The simulated scene of every case."""
     out: pathlib.Path | None = None
     """Write the gathered JSON here."""
 
 
-def run_case(case: str, episodes: int, seed: int, impl: str) -> dict:
+def run_case(case: str, args: Args) -> dict:
     task, blocks = case.split(":")
-    command = [sys.executable, "-m", "stackjax.scripted", "--task", task, "--blocks", blocks, "--impl", impl]
-    command += ["--episodes", str(episodes), "--num-envs", str(episodes), "--seed", str(seed), "--json"]
+    command = [sys.executable, "-m", "stackjax.scripted", "--task", task, "--blocks", blocks, "--impl", args.impl]
+    command += ["--episodes", str(args.episodes), "--num-envs", str(args.episodes), "--seed", str(args.seed)]
+    command += [*args.physics.as_flags(), "--json"]
     env = {**os.environ, "XLA_PYTHON_CLIENT_PREALLOCATE": "false"}  # share the GPU
     done = subprocess.run(command, capture_output=True, text=True, env=env)
     try:  # the JSON is the last line: warp prints its kernel-loading log to stdout before it
@@ -74,7 +80,7 @@ def run_case(case: str, episodes: int, seed: int, impl: str) -> dict:
 def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
     with concurrent.futures.ThreadPoolExecutor(args.workers) as pool:
-        rows = list(pool.map(lambda c: run_case(c, args.episodes, args.seed, args.impl), args.cases))
+        rows = list(pool.map(lambda case: run_case(case, args), args.cases))
     stamp = utc_now()
     print("| task | blocks | episodes | success | blocks placed | device |")
     print("|---|---|---|---|---|---|")

@@ -107,6 +107,12 @@ class PhysicsConfig:
     def control_dt(self) -> float:
         return self.timestep * self.substeps
 
+    def as_flags(self) -> list[str]:
+        """The command-line flags that rebuild this scene: one per non-default field."""
+        default = PhysicsConfig()
+        changed = [f.name for f in dataclasses.fields(self) if getattr(self, f.name) != getattr(default, f.name)]
+        return [arg for name in changed for arg in (f"--{name.replace('_', '-')}", str(getattr(self, name)))]
+
 
 @dataclasses.dataclass(frozen=True)
 class EnvConfig:

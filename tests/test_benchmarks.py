@@ -19,7 +19,20 @@ def run_benchmark(*args):
 def test_env_throughput_writes_mjx_and_c_mujoco_rows(tmp_path):
     out = tmp_path / "rows.json"
     done = run_benchmark(
-        "--blocks", "1", "--num-envs", "4", "--steps", "3", "--cpu-envs", "4", "--cpu-steps", "3", "--out", str(out)
+        "--blocks",
+        "1",
+        "--num-envs",
+        "4",
+        "--steps",
+        "3",
+        "--cpu-envs",
+        "4",
+        "--cpu-steps",
+        "3",
+        "--contact-timeconst",
+        "0.01",
+        "--out",
+        str(out),
     )
     assert done.returncode == 0, done.stderr
     rows = json.loads(out.read_text())
@@ -27,6 +40,7 @@ def test_env_throughput_writes_mjx_and_c_mujoco_rows(tmp_path):
     for row in rows:
         assert KEYS <= set(row)
         assert row["blocks"] == 1 and row["num_envs"] == 4 and row["env_steps_per_s"] > 0
+        assert row["physics"]["contact_timeconst"] == 0.01
     assert rows[0]["threads"] is None and rows[1]["threads"] >= 1
     assert "| mjx-jax |" in done.stdout  # the table
 
@@ -118,11 +132,13 @@ def test_scripted_success_reads_the_last_stdout_line(monkeypatch, stdout, expect
     scripted_success = load_script("scripted_success")
     done = subprocess.CompletedProcess([], 0 if expected else 1, stdout=stdout, stderr="")
     monkeypatch.setattr(scripted_success.subprocess, "run", lambda *a, **k: done)
-    row = scripted_success.run_case("tower:2", episodes=4, seed=0, impl="warp")
+    args = scripted_success.Args(episodes=4, impl="warp", physics=scripted_success.PhysicsConfig(finger_kp=500.0))
+    row = scripted_success.run_case("tower:2", args)
     if expected is None:
         assert row["case"] == "tower:2" and "error" in row and "success_rate" not in row
     else:
         assert row["success_rate"] == expected["success_rate"] and "--impl warp" in row["command"]
+        assert "--finger-kp 500.0" in row["command"]  # the scene travels as flags
 
 
 def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):

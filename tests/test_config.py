@@ -48,3 +48,13 @@ def test_contact_timeconst_sets_the_cubes_solref_and_needs_two_timesteps():
     for too_soft in (0.008, float("nan")):
         with pytest.raises(ValueError, match=r"^contact_timeconst must be at least 2 x timestep = 0.01 s"):
             PhysicsConfig(contact_timeconst=too_soft)
+
+
+def test_physics_flags_rebuild_the_scene_through_the_cli():
+    from stackjax.cli import parse_or_exit
+    from stackjax.scripted import ScriptedArgs
+
+    assert PhysicsConfig().as_flags() == []
+    physics = PhysicsConfig(substeps=4, contact_timeconst=0.01)
+    assert physics.as_flags() == ["--substeps", "4", "--contact-timeconst", "0.01"]
+    assert parse_or_exit(ScriptedArgs, physics.as_flags()).physics == physics
