@@ -41,11 +41,18 @@ class StartConfig:
     pregrasp_start_prob: float = 0.0
     """Share of training episodes that start instead with the open fingers around an
     active cube on the table, the grip site at its centre: one close away from held."""
+    placed_start_prob: float = 0.0
+    """Share of training episodes in which every active cube but the one with the highest
+    goal starts already at its goal (a tower then stands but for its top cube): one
+    placement is asked for, among placed cubes to leave alone. A single cube gives the
+    attention nothing to choose from, so this trains it before there are two cubes to
+    place. Drawn on its own; a held or pre-grasp start then takes the unplaced cube."""
 
     def __post_init__(self):
         prob, pregrasp_prob, height = self.grasp_start_prob, self.pregrasp_start_prob, self.grasp_start_height
         require_probability("grasp_start_prob", prob)
         require_probability("pregrasp_start_prob", pregrasp_prob)
+        require_probability("placed_start_prob", self.placed_start_prob)
         if prob + pregrasp_prob > 1.0:
             raise ValueError(
                 f"grasp_start_prob + --pregrasp-start-prob must be at most 1; got {prob} + {pregrasp_prob}"

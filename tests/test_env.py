@@ -279,6 +279,39 @@ def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held
     np.testing.assert_allclose(both.obs.gripper_pos[free], np.broadcast_to(scene.GRIPPER_START, (free.sum(), 3)))
 
 
+@pytest.mark.parametrize(("task", "blocks"), [("pick_and_place", 2), ("tower", 4), ("pyramid", 3)])
+def test_placed_start_puts_all_but_the_highest_goal_cube_at_their_goals_and_they_stay(task, blocks):
+    env = StackEnv(EnvConfig(task=task, num_blocks=blocks, starts=StartConfig(placed_start_prob=1.0)))
+    reset, step = jax.jit(jax.vmap(env.reset)), jax.jit(jax.vmap(env.step))
+    state = reset(jax.random.split(jax.random.key(13), 16))
+    blocks_at, goals = np.asarray(state.obs.block_pos)[:, :blocks], np.asarray(state.obs.goal)[:, :blocks]
+    at_goal = np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6  # [16, N]
+    np.testing.assert_array_equal(at_goal.sum(1), blocks - 1)
+    free = np.argmin(at_goal, axis=1)  # the unplaced cube, whose goal is a highest one
+    np.testing.assert_allclose(goals[np.arange(16), free, 2], goals[..., 2].max(1))
+    np.testing.assert_allclose(blocks_at[np.arange(16), free, 2], scene.BLOCK_HALF)  # it starts on the table
+    top = np.where(at_goal, goals[..., 2], 0.0).max(1)
+    assert (np.asarray(state.obs.gripper_pos)[:, 2] >= np.maximum(scene.GRIPPER_START[2], top + 0.1) - 1e-6).all()
+    # Holding still for 1 s, every placed cube stays placed.
+    for _ in range(25):
+        state = step(state, jnp.zeros((16, ACTION_SIZE)))
+    placed = np.linalg.norm(np.asarray(state.obs.block_pos)[:, :blocks] - goals, axis=-1) < 0.01
+    np.testing.assert_array_equal(placed, at_goal)
+
+
+def test_placed_starts_take_their_share_and_hand_the_unplaced_cube_to_held_starts():
+    keys = jax.random.split(jax.random.key(14), 256)
+    starts = StartConfig(placed_start_prob=0.5, grasp_start_prob=1.0)
+    state = jax.vmap(StackEnv(EnvConfig(task="tower", num_blocks=3, starts=starts)).reset)(keys)
+    blocks_at, goals = np.asarray(state.obs.block_pos)[:, :3], np.asarray(state.obs.goal)[:, :3]
+    at_goal = np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6  # [256, 3]
+    placed = at_goal.any(1)
+    assert 0.4 < placed.mean() < 0.6, placed.mean()
+    held = np.argmin(np.linalg.norm(blocks_at - np.asarray(state.obs.gripper_pos)[:, None], axis=-1), axis=1)
+    np.testing.assert_array_equal(held[placed], 2)  # the tower's top cube: the one left to place
+    assert set(held[~placed].tolist()) == {0, 1, 2}
+
+
 @pytest.mark.parametrize(
     ("prob", "height", "pregrasp", "message"),
     [
@@ -295,6 +328,7 @@ def test_bad_held_or_pregrasp_starts_are_refused(prob, height, pregrasp, message
 
 
 @pytest.mark.parametrize("prob", [-0.1, 1.5])
-def test_grasp_start_prob_outside_0_1_is_refused(prob):
-    with pytest.raises(ValueError, match=r"^grasp_start_prob must be in \[0, 1\]"):
-        StartConfig(grasp_start_prob=prob)
+@pytest.mark.parametrize("field", ["grasp_start_prob", "placed_start_prob"])
+def test_start_probabilities_outside_0_1_are_refused(field, prob):
+    with pytest.raises(ValueError, match=rf"^{field} must be in \[0, 1\]"):
+        StartConfig(**{field: prob})

@@ -36,6 +36,7 @@ ACTION_SCALE = 0.05
 WORKSPACE_XY_LIMIT = 1.0
 WORKSPACE_Z_LIMITS = (-0.5, 2.0)
 IDENTITY_QUAT = (1.0, 0.0, 0.0, 0.0)  # wxyz
+CLEAR_OF_PLACED = 0.1  # m from the top placed cube's centre up to the grip site of a placed start
 
 
 @struct.dataclass
@@ -127,7 +128,9 @@ class StackEnv:
         """A new episode: goals from the task's distribution, cubes on the table; with
         probability `config.starts.grasp_start_prob`, one active cube starts in the closed
         fingers, lifted by U(0, `grasp_start_height`); with `pregrasp_start_prob`, between
-        the open fingers on the table."""
+        the open fingers on the table; with `placed_start_prob`, all active cubes but the
+        one with the highest goal at their goals (that one is then the held or pre-grasp
+        cube)."""
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
@@ -139,14 +142,25 @@ class StackEnv:
         fingers, finger_targets = jnp.full(2, scene.FINGER_OPEN), jnp.full(2, scene.FINGER_OPEN)
         starts = self.config.starts
         held_prob, pregrasp_prob = starts.grasp_start_prob, starts.pregrasp_start_prob
+        if starts.placed_start_prob > 0:  # static, as below
+            key, key_placed, key_free = jax.random.split(key, 3)
+            placed = jax.random.uniform(key_placed) < starts.placed_start_prob
+            free = _highest_goal(key_free, goal, active)  # every goal but its own is supported without it
+            at_goal = placed & active & (jnp.arange(n) != free)  # [N]
+            block_pos = jnp.where(at_goal[:, None], goal, block_pos)
+            # A standing tower may reach the gripper's start: the hand starts above it.
+            top = jnp.max(jnp.where(at_goal, goal[:, 2], 0.0))
+            gripper = gripper.at[2].set(jnp.maximum(gripper[2], top + CLEAR_OF_PLACED))
         if held_prob > 0 or pregrasp_prob > 0:  # static: without them, the keys stay as they were
             key, key_grasp, key_which = jax.random.split(key, 3)
             draw = jax.random.uniform(key_grasp)  # held below held_prob, pre-grasp in the next pregrasp_prob
             held = draw < held_prob
             pregrasp = ~held & (draw < held_prob + pregrasp_prob)
             which = jax.random.randint(key_which, (), 0, num_active)
+            if starts.placed_start_prob > 0:
+                which = jnp.where(placed, free, which)
             if starts.grasp_start_height > 0:  # static, as above
-                key, key_lift = jax.random.split(key)
+                _, key_lift = jax.random.split(key)
                 lift = jax.random.uniform(key_lift, (), maxval=starts.grasp_start_height)
                 block_pos = block_pos.at[which, 2].add(jnp.where(held, lift, 0.0))
             # Grip site at the cube's centre; held: pads touching its faces, servos squeezing
@@ -291,6 +305,12 @@ def require_impl(impl: str) -> None:
             import warp  # noqa: F401
         except ImportError:
             raise ValueError("impl 'warp' needs warp-lang: pip install 'stackjax[warp]'") from None
+
+
+def _highest_goal(key: jax.Array, goal: jax.Array, active: jax.Array) -> jax.Array:
+    """Index of the active cube whose goal [N, 3] is highest, ties broken at random []."""
+    tie_break = jax.random.uniform(key, active.shape, maxval=1e-4)  # well under a level (LEVEL)
+    return jnp.argmax(jnp.where(active, goal[:, 2] + tie_break, -jnp.inf))
 
 
 def count_placed(obs: Observation) -> jax.Array:
