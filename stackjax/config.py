@@ -138,7 +138,7 @@ class EnvConfig:
     impl: Impl = "jax"
     """MJX implementation: jax (CPU and GPU) or warp (GPU, needs the mujoco-mjx[warp] extra)."""
     starts: StartConfig = StartConfig()
-    """Held and pre-grasp starts (none: every episode starts free)."""
+    """Held, pre-grasp and placed starts (none: every episode starts free)."""
     air_height: float = AIR_HEIGHT
     """Pick-and-place: the highest an air goal is lifted above the table, in m (the
     original's 0.45; lower values make a curriculum over the lift)."""
@@ -330,7 +330,7 @@ class TrainConfig:
     agent: Annotated[AgentConfig, tyro.conf.OmitArgPrefixes] = AgentConfig()
     """The agent."""
     starts: Annotated[StartConfig, tyro.conf.OmitArgPrefixes] = StartConfig()
-    """Held and pre-grasp starts of every stage's training episodes."""
+    """Held, pre-grasp and placed starts of every stage's training episodes."""
     physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig()
     """The simulated scene of every stage (evaluation of the checkpoints uses it too)."""
     buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(capacity=10_000_000)

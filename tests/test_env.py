@@ -299,6 +299,19 @@ def test_placed_start_puts_all_but_the_highest_goal_cube_at_their_goals_and_they
     np.testing.assert_array_equal(placed, at_goal)
 
 
+def test_placed_starts_place_only_active_cubes_and_leave_the_parked_ones():
+    config = EnvConfig(task="tower", num_blocks=4, min_active_blocks=1, starts=StartConfig(placed_start_prob=1.0))
+    state = jax.vmap(StackEnv(config).reset)(jax.random.split(jax.random.key(15), 64))
+    mask = np.asarray(state.obs.mask)[:, :4]  # [64, 4]
+    blocks_at, goals = np.asarray(state.obs.block_pos)[:, :4], np.asarray(state.obs.goal)[:, :4]
+    at_goal = (np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6) & mask  # masked slots read as zeros
+    assert set(mask.sum(1).tolist()) == {1, 2, 3, 4}
+    np.testing.assert_array_equal(at_goal.sum(1), mask.sum(1) - 1)  # one cube alone: nothing placed
+    simulated = np.asarray(state.data.qpos)[:, 5:].reshape(64, 4, 7)[..., :3]  # [64, 4, 3] cube centres
+    assert (simulated[~mask][:, 0] >= scene.PARK_X).all()  # inactive cubes stay parked
+    np.testing.assert_allclose(simulated[at_goal], goals[at_goal], atol=1e-6)
+
+
 def test_placed_starts_take_their_share_and_hand_the_unplaced_cube_to_held_starts():
     keys = jax.random.split(jax.random.key(14), 256)
     starts = StartConfig(placed_start_prob=0.5, grasp_start_prob=1.0)

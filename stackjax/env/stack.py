@@ -160,7 +160,7 @@ class StackEnv:
             if starts.placed_start_prob > 0:
                 which = jnp.where(placed, free, which)
             if starts.grasp_start_height > 0:  # static, as above
-                _, key_lift = jax.random.split(key)
+                key, key_lift = jax.random.split(key)
                 lift = jax.random.uniform(key_lift, (), maxval=starts.grasp_start_height)
                 block_pos = block_pos.at[which, 2].add(jnp.where(held, lift, 0.0))
             # Grip site at the cube's centre; held: pads touching its faces, servos squeezing
