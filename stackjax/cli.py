@@ -55,12 +55,17 @@ def _tyro_message(text: str) -> str:
     return re.sub(r"^Error parsing [A-Za-z]+: ", "", message)
 
 
+def flag(field: str) -> str:
+    """The command-line flag of a config field: `num_envs` -> `--num-envs`."""
+    return "--" + field.replace("_", "-")
+
+
 def exit_with_error(message: str, fields: set[str] = frozenset()) -> None:
     """Print `error: message` on one line and exit 2. A message that starts with a
     config field's name (`num_envs must ...`) names its flag instead (`--num-envs`)."""
     first = re.match(r"[a-z_]+", message)
     if first and first.group(0) in fields:
-        message = "--" + first.group(0).replace("_", "-") + message[first.end() :]
+        message = flag(first.group(0)) + message[first.end() :]
     print(f"error: {' '.join(message.split())}", file=sys.stderr)
     raise SystemExit(2) from None
 

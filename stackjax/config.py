@@ -13,7 +13,7 @@ from typing import Annotated, Literal
 
 import tyro
 
-from stackjax.cli import require_in_range, require_not_file, require_one_of, require_positive, require_probability
+from stackjax.cli import flag, require_in_range, require_not_file, require_one_of, require_positive, require_probability
 
 Task = Literal["pick_and_place", "tower", "multi_tower", "pyramid"]
 Impl = Literal["jax", "warp"]
@@ -118,7 +118,7 @@ class PhysicsConfig:
         """The command-line flags that rebuild this scene: one per non-default field."""
         default = PhysicsConfig()
         changed = [f.name for f in dataclasses.fields(self) if getattr(self, f.name) != getattr(default, f.name)]
-        return [arg for name in changed for arg in (f"--{name.replace('_', '-')}", str(getattr(self, name)))]
+        return [arg for name in changed for arg in (flag(name), str(getattr(self, name)))]
 
 
 @dataclasses.dataclass(frozen=True)
