@@ -318,6 +318,11 @@ class TrainConfig:
     """Also end a stage that is not the last once this many evaluations in a row have
     not beaten its best success by 0.05: the paper switched stages by hand "when the
     policy begins to converge" (None: only --advance-threshold ends a stage)."""
+    rehearse_previous: bool = False
+    """Sequential curriculum: every stage that adds a cube also trains on episodes with
+    the previous stage's cubes (each episode draws its count uniformly from the two), so
+    the old skill is rehearsed while the new cube is learnt; evaluation keeps the
+    stage's own count."""
     stop_at_threshold: bool = True
     """Stop when the final stage's evaluation success reaches --advance-threshold."""
     impl: Impl = "jax"
@@ -354,6 +359,10 @@ class TrainConfig:
         if heights and self.curriculum != "sequential":
             raise ValueError(
                 f"air_heights: only the sequential curriculum has pick-and-place stages; got {self.curriculum}"
+            )
+        if self.rehearse_previous and self.curriculum != "sequential":
+            raise ValueError(
+                f"rehearse_previous: only the sequential curriculum has a previous stage; got {self.curriculum}"
             )
         if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
             raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")

@@ -22,7 +22,9 @@ class Stage:
 
 def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     """sequential: pick-and-place 1 block (after a stage per `air_heights`, whose air
-    goals rise at most that high), 2 blocks, then towers of 2..N;
+    goals rise at most that high), 2 blocks, then towers of 2..N (with
+    `rehearse_previous`, a stage that adds a cube trains on episodes of the previous
+    stage's count or its own, half and half);
     uniform: towers whose episodes draw 1..N active cubes, evaluated on tower N;
     direct: tower N from scratch."""
     n = config.blocks
@@ -41,7 +43,14 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
         return (stage(f"uniform-1..{n}", env("tower", n), min_active_blocks=1),)
     lower = [stage(f"pick_and_place-1-air{h:g}", env("pick_and_place", 1, air_height=h)) for h in config.air_heights]
     stages = [*lower, stage("pick_and_place-1", env("pick_and_place", 1))]
+
+    def add(name, base):
+        previous = stages[-1].env.num_blocks
+        rehearse = config.rehearse_previous and previous < base.num_blocks
+        stages.append(stage(name, base, **({"min_active_blocks": previous} if rehearse else {})))
+
     if n >= 2:
-        stages.append(stage("pick_and_place-2", env("pick_and_place", 2)))
-        stages += [stage(f"tower-{k}", env("tower", k)) for k in range(2, n + 1)]
+        add("pick_and_place-2", env("pick_and_place", 2))
+        for k in range(2, n + 1):
+            add(f"tower-{k}", env("tower", k))
     return tuple(stages)

@@ -209,6 +209,19 @@ def test_air_heights_add_lower_pick_and_place_stages_first():
     assert all(s.env.air_height == s.eval_env.air_height for s in stages)
 
 
+def test_rehearse_previous_trains_each_new_cube_beside_the_previous_count():
+    stages = make_stages(TrainConfig(blocks=4, air_heights=(0.1,), rehearse_previous=True))
+    assert [s.name for s in stages] == [
+        "pick_and_place-1-air0.1", "pick_and_place-1", "pick_and_place-2", "tower-2", "tower-3", "tower-4",
+    ]  # fmt: skip
+    # training draws [fewest, num_blocks] active cubes; evaluation always the stage's own count
+    assert [(s.env.fewest_active, s.env.num_blocks) for s in stages] == [(1, 1), (1, 1), (1, 2), (2, 2), (2, 3), (3, 4)]
+    assert all(s.eval_env.fewest_active == s.eval_env.num_blocks for s in stages)
+    assert all(s.env == s.eval_env for s in stages if s.env.fewest_active == s.env.num_blocks)  # one compiled env
+    plain = make_stages(TrainConfig(blocks=4, air_heights=(0.1,)))
+    assert all(s.env == s.eval_env for s in plain)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "message"),
     [
@@ -218,6 +231,7 @@ def test_air_heights_add_lower_pick_and_place_stages_first():
         ({"advance_patience": 0}, "advance_patience must be positive"),
         ({"advance_patience": 2, "curriculum": "direct"}, "advance_patience: this curriculum has one stage"),
         ({"advance_patience": 2, "blocks": 1}, "advance_patience: this curriculum has one stage"),
+        ({"rehearse_previous": True, "curriculum": "uniform"}, "rehearse_previous: only the sequential curriculum"),
     ],
 )
 def test_invalid_curriculum_flags_are_refused(kwargs, message):
