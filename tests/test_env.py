@@ -307,7 +307,7 @@ def test_placed_starts_place_only_active_cubes_and_leave_the_parked_ones():
     at_goal = (np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6) & mask  # masked slots read as zeros
     assert set(mask.sum(1).tolist()) == {1, 2, 3, 4}
     np.testing.assert_array_equal(at_goal.sum(1), mask.sum(1) - 1)  # one cube alone: nothing placed
-    simulated = np.asarray(state.data.qpos)[:, 5:].reshape(64, 4, 7)[..., :3]  # [64, 4, 3] cube centres
+    simulated = np.asarray(state.data.qpos)[:, scene.ROBOT_QPOS :].reshape(64, 4, 7)[..., :3]  # [64, 4, 3] cube centres
     assert (simulated[~mask][:, 0] >= scene.PARK_X).all()  # inactive cubes stay parked
     np.testing.assert_allclose(simulated[at_goal], goals[at_goal], atol=1e-6)
 
