@@ -12,9 +12,10 @@ about 124 with two. gdb shows both pool threads in `jax::ParallelBatchMap` under
 `lapack_spotrf_ffi`.
 
 XLA's memory-optimising scheduler orders the two factorisations one after the
-other, and with it the same programs finish at the same speed. The flag is read
-when JAX compiles its first program, so it is set on importing `stackjax`; a user
-who sets it in XLA_FLAGS keeps their choice.
+other; the CPU preset's training then runs about 15-20 % fewer env steps/s, and a GPU
+is unaffected. The flag is read when JAX compiles its first program, so it is set on
+importing `stackjax` (after `import jax` is early enough); a user who sets it in
+XLA_FLAGS keeps their choice. Drop it once jaxlib runs batched LAPACK calls inline.
 """
 
 from __future__ import annotations
