@@ -8,10 +8,12 @@ import json
 import pathlib
 import sys
 
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
 from stackjax import train as train_lib
+from stackjax.env.stack import Observation
 from stackjax.failures import MODES
 from tests.helpers.reach_train import CHUNK_STEPS, NUM_ENVS, reach_envs, tiny_config
 
@@ -21,6 +23,7 @@ import curricula  # noqa: E402
 import failure_modes  # noqa: E402
 import sweep  # noqa: E402
 import table1  # noqa: E402
+import two_cube_probe  # noqa: E402
 import zero_shot  # noqa: E402
 
 
@@ -81,6 +84,28 @@ def test_experiment_scripts_refuse_a_bad_case_with_one_line(script, checkpoint, 
     err = capsys.readouterr().err.strip()
     assert exit.value.code == 2 and err.startswith("error: --cases") and len(err.splitlines()) == 1, err
     assert not (tmp_path / "out").exists()
+
+
+def test_two_cube_probe_plays_free_hidden_and_placed_starts(checkpoint, tmp_path):
+    out = tmp_path / "probes.json"
+    two_cube_probe.main([str(checkpoint), "--episodes", "4", "--out", str(out)])
+    record = json.loads(out.read_text())
+    assert {"device", "date", "versions", "command"} <= set(record)
+    (row,) = record["rows"]
+    free = row["free"]
+    # success needs both cubes placed at the end
+    assert free["success_rate"] <= min(free["cube0_placed"], free["cube1_placed"]) <= 1.0
+    hidden = row["cube1_hidden"]
+    assert 0.0 <= hidden["cube0_placed_rate"] <= 1.0 and "cube0_placed_table_goals" in hidden
+    assert row["placed_starts"]["placed_after_first_step"] >= 1.0  # one of the two cubes starts at its goal
+
+
+def test_hide_block_masks_one_slot_and_keeps_the_rest():
+    obs = Observation(robot=jnp.ones((5, 10)), blocks=jnp.ones((5, 3, 15)), goal=jnp.ones((5, 3, 3)),
+                      mask=jnp.array([[True, True, False]] * 5))  # fmt: skip
+    hidden = two_cube_probe.hide_block(obs, 1)
+    np.testing.assert_array_equal(hidden.mask, [[True, False, False]] * 5)
+    np.testing.assert_array_equal(hidden.blocks, obs.blocks)  # the policy's ReNN masks by `mask` alone
 
 
 def fake_run(root, name, mp_rounds, seed, evals):

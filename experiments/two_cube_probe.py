@@ -1,0 +1,130 @@
+"""Where does a policy fail with two cubes? Three plays of pick-and-place with 2 cubes
+per checkpoint, the ReNN's attention in mind (Li et al., ICRA 2020,
+https://arxiv.org/abs/1912.11032; `experiments/results/LOG.md`, 2026-12-16):
+
+- free starts: success (split by table and lifted goals) and the share of episodes
+  ending with cube 0 / cube 1 at its goal;
+- free starts with cube 1 masked out of the observation, still on the table: cube 0
+  placed, split by its goal. A policy that places cube 0 only with cube 1 hidden has an attention that
+  cannot yet tell the cubes apart;
+- placed starts (the cube whose goal is not the highest starts at it): success, split by
+  table and lifted goals. These are the second placement of a free episode on its own.
+
+  python experiments/two_cube_probe.py checkpoints/pick_and_place1 RUN_DIR... \
+      --out experiments/results/RUN/probes.json
+
+Prints one JSON row per checkpoint, and rewrites --out (the rows with card, versions,
+date and command) after each.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import pathlib
+import sys
+
+import jax
+import numpy as np
+import tyro
+
+from stackjax.agent.sac import SAC, SACState
+from stackjax.cli import exit_with_error, parse_or_exit, require_positive
+from stackjax.config import Impl, StartConfig
+from stackjax.env.reward import blocks_placed
+from stackjax.env.stack import Observation, StackEnv
+from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize
+from stackjax.provenance import stamp
+
+
+@dataclasses.dataclass(frozen=True)
+class Args:
+    """Probe policies on pick-and-place with 2 cubes: free, one cube hidden, placed starts."""
+
+    checkpoints: tyro.conf.Positional[tuple[pathlib.Path, ...]]
+    """Run dirs or checkpoints of the policies."""
+    episodes: int = 64
+    """Episodes per play, run in parallel."""
+    seed: int = 5
+    """Random seed of the episodes (the same for every play and checkpoint)."""
+    impl: Impl = "jax"
+    """MJX implementation: jax or warp."""
+    out: pathlib.Path | None = None
+    """JSON file for the rows, with card, versions, date and command."""
+
+
+def hide_block(obs: Observation, slot: int) -> Observation:
+    """`obs` with block `slot` masked out; the physics keeps it. A ReNN then leaves it
+    out of attention and pooling, as if absent; an MLP still reads its features."""
+    return obs.replace(mask=obs.mask.at[..., slot].set(False))
+
+
+@dataclasses.dataclass(frozen=True)
+class HidingPolicy:
+    """A deterministic policy that plays `sac` blind to block `slot`."""
+
+    sac: SAC
+    slot: int
+
+    def act(self, agent: SACState, obs: Observation, key: jax.Array, deterministic: bool = True) -> jax.Array:
+        return self.sac.act(agent, hide_block(obs, self.slot), key, deterministic=deterministic)
+
+
+def placed_at_end(result: dict) -> np.ndarray:
+    """Whether each episode of a recorded evaluation ends with each cube at its goal [E, K]."""
+    return np.asarray(blocks_placed(result["block_pos"][-1], result["goals"], result["masks"]))
+
+
+def cube0_placed_summary(result: dict) -> dict:
+    """The share of episodes ending with cube 0 placed, overall and split by its goal
+    (on the table, lifted, more than DELTA up), as `summarize` splits success."""
+    summary = summarize({**result, "success": placed_at_end(result)[:, 0]})
+    return {
+        key.replace("success", "cube0_placed"): value for key, value in summary.items() if key.startswith("success")
+    }
+
+
+def probe(checkpoint: pathlib.Path, args: Args) -> dict:
+    sac, agent, trained = load_policy(checkpoint, 2)
+    env = policy_env(sac, trained, "pick_and_place", 2, args.episodes, args.impl)
+    placed_env = StackEnv(dataclasses.replace(env.config, starts=StartConfig(placed_start_prob=1.0)), args.episodes)
+
+    def play(env, policy) -> dict:
+        return run_episodes(env, policy, agent, args.episodes, args.seed, record=True)
+
+    free, hidden, from_placed = play(env, sac), play(env, HidingPolicy(sac, 1)), play(placed_env, sac)
+    cube0, cube1 = placed_at_end(free)[:, :2].mean(0)
+    return {
+        "policy": str(checkpoint),
+        "episodes": args.episodes,
+        "free": {**summarize(free), "cube0_placed": float(cube0), "cube1_placed": float(cube1)},
+        "cube1_hidden": cube0_placed_summary(hidden),
+        # cubes at their goals after the first step: 1 if the placed start took
+        "placed_starts": {**summarize(from_placed), "placed_after_first_step": float(from_placed["placed"][0].mean())},
+    }
+
+
+def main(argv: list[str] | None = None) -> None:
+    args = parse_or_exit(Args, argv, check=check)
+    rows = []
+    for checkpoint in args.checkpoints:
+        try:
+            rows.append(probe(checkpoint, args))
+        except ValueError as error:
+            exit_with_error(str(error), {"checkpoints"})
+        print(json.dumps(rows[-1]), flush=True)
+        if args.out is not None:
+            args.out.parent.mkdir(parents=True, exist_ok=True)
+            args.out.write_text(json.dumps({"rows": rows, **stamp()}, indent=1) + "\n")
+
+
+def check(args: Args) -> None:
+    if not args.checkpoints:
+        raise ValueError("checkpoints: give at least one run dir or checkpoint")
+    require_positive(args, "episodes")
+    if args.out is not None and args.out.is_dir():
+        raise ValueError(f"out: {args.out} is a directory; give a file name")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
