@@ -16,6 +16,7 @@ import sys
 import time
 
 import jax
+import jax.numpy as jnp
 from env_throughput import measure_mjx  # same directory: the raw env figure, measured the same way
 from jax.sharding import Mesh
 
@@ -68,7 +69,7 @@ def measure_training(config: TrainConfig, timed_chunks: int, mesh: Mesh | None =
     key = jax.random.key(config.seed + 1)
     if mesh is not None:
         agent, key = jax.device_put((agent, key), parallel.replicated(mesh))
-    state = jax.jit(trainer.init)(key, agent)
+    state = jax.jit(trainer.init)(key, agent, jnp.int32(0))
     start = time.perf_counter()
     chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
     compile_s = time.perf_counter() - start

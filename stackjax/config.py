@@ -8,6 +8,7 @@ command-line tools (tyro reads them).
 from __future__ import annotations
 
 import dataclasses
+import math
 import pathlib
 from typing import Annotated, Literal
 
@@ -323,6 +324,11 @@ class TrainConfig:
     the previous stage's cubes (each episode draws its count uniformly from the two), so
     the old skill is rehearsed while the new cube is learnt; evaluation keeps the
     stage's own count."""
+    critic_warmup_steps: int = 0
+    """Env steps at the start of every stage after the first in which only the critics
+    learn: the actor and the entropy temperature keep the previous stage's weights while
+    the critics learn the new stage's scenes (0: off). Against a new stage's untrained
+    critic rewriting the previous stage's policy."""
     stop_at_threshold: bool = True
     """Stop when the final stage's evaluation success reaches --advance-threshold."""
     impl: Impl = "jax"
@@ -364,9 +370,14 @@ class TrainConfig:
             raise ValueError(
                 f"rehearse_previous: only the sequential curriculum has a previous stage; got {self.curriculum}"
             )
+        if self.critic_warmup_steps and self.curriculum != "sequential":
+            raise ValueError(
+                f"critic_warmup_steps: only the sequential curriculum switches stages; got {self.curriculum}"
+            )
         if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
             raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")
         require_probability("advance_threshold", self.advance_threshold)
+        require_in_range("critic_warmup_steps", self.critic_warmup_steps, 0, math.inf)
         require_not_file("run_dir", self.run_dir)
         longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
         if self.buffer.capacity < longest:

@@ -1,8 +1,8 @@
 """Training: a whole iteration as one XLA program (PureJaxRL-style), wrapped in a
 host loop that only logs, evaluates, checkpoints and switches curriculum stages.
 
-`make_train(config, stage)` returns pure functions: `init(key, agent) -> TrainState`
-and `train_chunk(TrainState) -> (TrainState, metrics)`, a `lax.scan` over iterations
+`make_train(config, stage)` returns pure functions: `init(key, agent, warmup) ->
+TrainState` and `train_chunk(TrainState) -> (TrainState, metrics)`, a `lax.scan` over iterations
 of (vmapped env step of all envs -> HER buffer insert -> K scanned SAC updates). The
 host loop compiles one chunk per stage ahead of time, with the state donated.
 
@@ -89,13 +89,14 @@ class TrainState:
     env: Any  # the env's State, batched [E]
     buffer: BufferState
     key: jax.Array
+    warmup_left: jax.Array  # [] int32: vectorised env steps left in which only the critics learn
 
 
 @dataclasses.dataclass(frozen=True)
 class Trainer:
     """The pure functions of one curriculum stage and their static sizes."""
 
-    init: Callable[[jax.Array, SACState], TrainState]
+    init: Callable[[jax.Array, SACState, jax.Array], TrainState]
     train_chunk: Callable[[TrainState], tuple[TrainState, dict]]
     evaluate: Callable[[SACState, jax.Array], dict]
     env_steps_per_chunk: int
@@ -124,16 +125,20 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh:
     local_buffer = dataclasses.replace(config.buffer, capacity=config.buffer.capacity // devices)
     buffer = make_her_buffer(local_buffer, num_envs, env.max_episode_steps, env.num_slots)
 
-    def init(key: jax.Array, agent: SACState) -> TrainState:
+    def init(key: jax.Array, agent: SACState, warmup: jax.Array) -> TrainState:
+        """`warmup` []: the first vectorised env steps in which only the critics learn
+        (`TrainConfig.critic_warmup_steps`)."""
         key_env, key_train = jax.random.split(key)
         reset_keys = parallel.device_rows(lambda k, shape: jax.random.split(k, shape[0]), key_env, (num_envs,), axis)
         env_state = jax.vmap(env.reset)(reset_keys)
         # reset returns final_obs = obs; a donated state needs every leaf in its own buffer
         env_state = env_state.replace(final_obs=jax.tree.map(jnp.copy, env_state.final_obs))
-        return TrainState(agent=agent, env=env_state, buffer=buffer.init(), key=key_train)
+        warmup_left = jnp.asarray(warmup, jnp.int32)
+        return TrainState(agent=agent, env=env_state, buffer=buffer.init(), key=key_train, warmup_left=warmup_left)
 
-    def learn(agent: SACState, buffer_state: BufferState, key: jax.Array):
-        return sac.update_many(agent, lambda k: buffer.sample(buffer_state, k, batch_size), key, num_updates)
+    def learn(agent: SACState, buffer_state: BufferState, key: jax.Array, train_actor: jax.Array):
+        sample = lambda k: buffer.sample(buffer_state, k, batch_size)
+        return sac.update_many(agent, sample, key, num_updates, train_actor)
 
     def iteration(state: TrainState, _):
         key, key_act, key_learn = jax.random.split(state.key, 3)
@@ -146,10 +151,10 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh:
         agent = sac.observe(state.agent, obs)
         # No update until the buffer (every device's) holds a finished episode.
         can_learn = parallel.all_true(buffer.can_sample(buffer_state), axis)
-        skip_metrics = jax.tree.map(jnp.zeros_like, jax.eval_shape(learn, agent, buffer_state, key_learn)[1])
-        agent, learn_metrics = jax.lax.cond(
-            can_learn, learn, lambda a, b, k: (a, skip_metrics), agent, buffer_state, key_learn
-        )
+        train_actor = state.warmup_left <= 0
+        learn_args = (agent, buffer_state, key_learn, train_actor)
+        skip_metrics = jax.tree.map(jnp.zeros_like, jax.eval_shape(learn, *learn_args)[1])
+        agent, learn_metrics = jax.lax.cond(can_learn, learn, lambda a, *_: (a, skip_metrics), *learn_args)
         ended = env_state.truncated & valid  # [E]
         counts = {
             "blown_up": jnp.sum(env_state.blown_up),
@@ -158,7 +163,8 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh:
             "blocks_placed": jnp.sum(jnp.where(ended, count_placed(env_state.final_obs), 0)),
         }
         episodes = parallel.total(counts, axis) | {"reward": parallel.mean(jnp.mean(env_state.reward), axis)}
-        new_state = TrainState(agent=agent, env=env_state, buffer=buffer_state, key=key)
+        warmup_left = jnp.maximum(state.warmup_left - 1, 0)
+        new_state = TrainState(agent=agent, env=env_state, buffer=buffer_state, key=key, warmup_left=warmup_left)
         return new_state, (learn_metrics, can_learn, episodes)
 
     def train_chunk(state: TrainState) -> tuple[TrainState, dict]:
@@ -181,11 +187,11 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh:
         # MJX's solver mixes device-varying and replicated values in one lax.cond,
         # which shard_map's replication check rejects: the check is off, and
         # tests/test_parallel.py checks that the agent stays the same on every device.
-        spec = TrainState(agent=P(), env=P(axis), buffer=P(axis), key=P())
+        spec = TrainState(agent=P(), env=P(axis), buffer=P(axis), key=P(), warmup_left=P())
         shard = lambda f, in_specs, out_specs: jax.shard_map(
             f, mesh=mesh, in_specs=in_specs, out_specs=out_specs, check_vma=False
         )
-        init = shard(init, (P(), P()), spec)
+        init = shard(init, (P(), P(), P()), spec)
         train_chunk = shard(train_chunk, (spec,), (spec, P()))
     return Trainer(
         init=init,
@@ -233,6 +239,13 @@ def end_of_stage(progress: Progress, success: float, config: TrainConfig, last: 
     if patience is not None and progress.stage_best > 0 and progress.evals_since_best >= patience:
         return "plateau"
     return None
+
+
+def warmup_iterations(config: TrainConfig, progress: Progress) -> int:
+    """Vectorised env steps of the current stage's critic warm-up still to run (none in
+    the first stage; a resumed stage runs only what is left of it)."""
+    left = config.critic_warmup_steps - progress.stage_env_steps if progress.stage > 0 else 0
+    return max(0, -(-left // config.num_envs))
 
 
 def default_run_dir(config: TrainConfig) -> pathlib.Path:
@@ -352,7 +365,10 @@ class _Run:
         if self.mesh is not None:  # a fresh or restored agent starts on one device
             self.agent, self.key = jax.device_put((self.agent, self.key), parallel.replicated(self.mesh))
             key_init, key_eval = jax.device_put((key_init, key_eval), parallel.replicated(self.mesh))
-        state = jax.jit(trainer.init)(key_init, self.agent)
+        warmup = warmup_iterations(config, progress)
+        if warmup:
+            self.logger.message(f"{stage.name}: the critics learn alone for {warmup * config.num_envs:,} env steps")
+        state = jax.jit(trainer.init)(key_init, self.agent, jnp.int32(warmup))
         start = time.perf_counter()
         chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
         evaluate = jax.jit(trainer.evaluate)

@@ -74,6 +74,17 @@ def test_update_moves_targets_by_tau_and_is_finite():
     assert all(np.isfinite(v) for v in jax.tree.leaves(metrics))
 
 
+def test_update_without_the_actor_trains_only_the_critics():
+    sac = SAC(AgentConfig(**SMALL), K)
+    state = sac.init(jax.random.key(0))
+    new, _ = jax.jit(sac.update)(state, batch(jax.random.key(1)), jax.random.key(2), jnp.array(False))
+    same = lambda a, b: all(jax.tree.leaves(jax.tree.map(lambda x, y: bool(np.all(x == y)), a, b)))
+    assert same(state.actor_params, new.actor_params) and same(state.actor_opt_state, new.actor_opt_state)
+    assert same(state.log_alpha, new.log_alpha) and same(state.alpha_opt_state, new.alpha_opt_state)
+    assert not same(state.critic_params, new.critic_params)
+    assert not same(state.target_critic_params, new.target_critic_params)
+
+
 @pytest.mark.parametrize("target_entropy, direction", [(10.0, 1), (-100.0, -1)])
 def test_temperature_follows_the_entropy_target(target_entropy, direction):
     sac = SAC(AgentConfig(target_entropy=target_entropy, alpha_learning_rate=1e-2, **SMALL), K)

@@ -15,6 +15,7 @@ import time
 
 import chex
 import jax
+import jax.numpy as jnp
 import numpy as np
 import pytest
 
@@ -59,7 +60,7 @@ def test_chunk_is_one_program_without_host_callbacks_or_retracing(tmp_path):
     stage = make_stages(config)[0]
     trainer = train_lib.make_train(config, stage, *reach_envs(stage))
     agent = train_lib.SAC(config.agent, SLOTS).init(jax.random.key(0))
-    state = trainer.init(jax.random.key(1), agent)
+    state = trainer.init(jax.random.key(1), agent, jnp.int32(0))
     lowered = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state)
     program = lowered.as_text()
     assert "stablehlo.while" in program  # the chunk is a scan, not unrolled Python
@@ -76,6 +77,36 @@ def test_chunk_is_one_program_without_host_callbacks_or_retracing(tmp_path):
     # every env finishes a 50-step episode inside each 60-step chunk, and updates ran
     assert int(metrics["updates"]) == 60 * config.updates_per_step
     assert int(metrics["episodes"]) == NUM_ENVS and np.isfinite(float(metrics["critic_loss"]))
+
+
+def test_critic_warmup_freezes_the_actor_for_its_env_steps_only(tmp_path):
+    config = tiny_config(tmp_path / "run", 10**6, chunk_steps=60)  # 50-step episodes: updates from step 50
+    stage = make_stages(config)[0]
+    trainer = train_lib.make_train(config, stage, *reach_envs(stage))
+    agent = train_lib.SAC(config.agent, SLOTS).init(jax.random.key(0))
+    chunk = jax.jit(trainer.train_chunk)
+    same = lambda a, b: all(jax.tree.leaves(jax.tree.map(lambda x, y: bool(np.all(x == y)), a, b)))
+
+    state, metrics = chunk(trainer.init(jax.random.key(1), agent, jnp.int32(70)))
+    assert int(metrics["updates"]) > 0 and int(state.warmup_left) == 10
+    assert same(agent.actor_params, state.agent.actor_params) and same(agent.log_alpha, state.agent.log_alpha)
+    assert not same(agent.critic_params, state.agent.critic_params)
+    frozen = state.agent.actor_params
+    state, _ = chunk(state)  # the warm-up ends after 10 of these 60 steps
+    assert int(state.warmup_left) == 0 and not same(frozen, state.agent.actor_params)
+    # without a warm-up the first chunk's updates train the actor too
+    state, _ = chunk(trainer.init(jax.random.key(1), agent, jnp.int32(0)))
+    assert not same(agent.actor_params, state.agent.actor_params)
+
+
+@pytest.mark.parametrize(
+    ("stage", "stage_env_steps", "expected"),
+    [(0, 0, 0), (1, 0, 13), (1, 96, 1), (1, 100, 0), (2, 500, 0)],  # 100 env steps at 8 envs: 13 steps of all envs
+)
+def test_critic_warmup_runs_in_every_stage_after_the_first_and_resumes_what_is_left(stage, stage_env_steps, expected):
+    config = TrainConfig(num_envs=8, critic_warmup_steps=100)
+    progress = train_lib.Progress(stage=stage, stage_env_steps=stage_env_steps)
+    assert train_lib.warmup_iterations(config, progress) == expected
 
 
 def test_training_learns_point_reach(tmp_path):
@@ -232,6 +263,8 @@ def test_rehearse_previous_trains_each_new_cube_beside_the_previous_count():
         ({"advance_patience": 2, "curriculum": "direct"}, "advance_patience: this curriculum has one stage"),
         ({"advance_patience": 2, "blocks": 1}, "advance_patience: this curriculum has one stage"),
         ({"rehearse_previous": True, "curriculum": "uniform"}, "rehearse_previous: only the sequential curriculum"),
+        ({"critic_warmup_steps": 100, "curriculum": "direct"}, "critic_warmup_steps: only the sequential"),
+        ({"critic_warmup_steps": -1}, "critic_warmup_steps must be an integer >= 0"),
     ],
 )
 def test_invalid_curriculum_flags_are_refused(kwargs, message):

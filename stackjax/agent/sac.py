@@ -119,10 +119,13 @@ class SAC:
         explore = self._rows(coin, key_coin, mean.shape[:-1])
         return jnp.where(explore[..., None], uniform, action)
 
-    def update(self, state: SACState, batch: Transition, key: jax.Array) -> tuple[SACState, dict]:
+    def update(
+        self, state: SACState, batch: Transition, key: jax.Array, train_actor: jax.Array | bool = True
+    ) -> tuple[SACState, dict]:
         """One gradient step of both critics, the actor and the temperature, then the
         Polyak update of the target critics. All gradients come from the same
-        parameters, through one backward pass of `losses.sac_loss`."""
+        parameters, through one backward pass of `losses.sac_loss`. With `train_actor`
+        false [] the actor and the temperature keep their weights and optimiser states."""
         c = self.config
         obs, next_obs = self.normalize(state, batch.obs), self.normalize(state, batch.next_obs)
         key_next, key_now = jax.random.split(key)
@@ -152,11 +155,19 @@ class SAC:
         critic_params = optax.apply_updates(state.critic_params, critic_updates)
         actor_updates, actor_opt_state = self._optimizer.update(actor_grads, state.actor_opt_state)
         alpha_updates, alpha_opt_state = self._alpha_optimizer.update(alpha_grad, state.alpha_opt_state)
+        policy = (state.actor_params, state.actor_opt_state, state.log_alpha, state.alpha_opt_state)
+        new_policy = (
+            optax.apply_updates(state.actor_params, actor_updates),
+            actor_opt_state,
+            optax.apply_updates(state.log_alpha, alpha_updates),
+            alpha_opt_state,
+        )
+        actor_params, actor_opt_state, log_alpha, alpha_opt_state = select(train_actor, new_policy, policy)
         new_state = state.replace(
-            actor_params=optax.apply_updates(state.actor_params, actor_updates),
+            actor_params=actor_params,
             critic_params=critic_params,
             target_critic_params=optax.incremental_update(critic_params, state.target_critic_params, c.tau),
-            log_alpha=optax.apply_updates(state.log_alpha, alpha_updates),
+            log_alpha=log_alpha,
             actor_opt_state=actor_opt_state,
             critic_opt_state=critic_opt_state,
             alpha_opt_state=alpha_opt_state,
@@ -169,7 +180,12 @@ class SAC:
         return new_state, metrics
 
     def update_many(
-        self, state: SACState, sample: Callable[[jax.Array], Transition], key: jax.Array, num_updates: int
+        self,
+        state: SACState,
+        sample: Callable[[jax.Array], Transition],
+        key: jax.Array,
+        num_updates: int,
+        train_actor: jax.Array | bool = True,
     ) -> tuple[SACState, dict]:
         """`num_updates` scanned updates, each on a fresh batch `sample(key)` (a key of
         each device's own); metrics are the mean over the updates, `skipped_updates`
@@ -177,7 +193,8 @@ class SAC:
 
         def body(state, key):
             key_sample, key_update = jax.random.split(key)
-            return self.update(state, sample(parallel.device_key(key_sample, self.axis_name)), key_update)
+            batch = sample(parallel.device_key(key_sample, self.axis_name))
+            return self.update(state, batch, key_update, train_actor)
 
         state, metrics = jax.lax.scan(body, state, jax.random.split(key, num_updates))
         skipped = jnp.sum(metrics.pop("skipped_updates"))

@@ -79,7 +79,7 @@ def run_training(mesh, chunks: int):
     key = jax.random.key(1)
     if mesh is not None:
         agent, key = jax.device_put((agent, key), parallel.replicated(mesh))
-    state = jax.jit(trainer.init)(key, agent)
+    state = jax.jit(trainer.init)(key, agent, jnp.int32(0))
     chunk = jax.jit(trainer.train_chunk, donate_argnums=0)
     states, metrics = [], []
     for _ in range(chunks):
