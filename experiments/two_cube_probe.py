@@ -5,8 +5,8 @@ https://arxiv.org/abs/1912.11032; `experiments/results/LOG.md`, 2026-12-16):
 - free starts: success (split by table and lifted goals) and the share of episodes
   ending with cube 0 / cube 1 at its goal;
 - free starts with cube 1 masked out of the observation, still on the table: cube 0
-  placed, split by its goal. A policy that places cube 0 only with cube 1 hidden has an attention that
-  cannot yet tell the cubes apart;
+  placed, split by its goal. A policy that places cube 0 only with cube 1 hidden has
+  an attention that cannot yet tell the cubes apart;
 - placed starts (the cube whose goal is not the highest starts at it): success, split by
   table and lifted goals. These are the second placement of a free episode on its own.
 

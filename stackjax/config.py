@@ -347,6 +347,12 @@ class TrainConfig:
     buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(capacity=10_000_000)
     """The replay buffer."""
 
+    @property
+    def has_one_stage(self) -> bool:
+        """Direct and uniform curricula, and the sequential one to 1 block without
+        air_heights, train a single stage: nothing switches stages."""
+        return self.curriculum != "sequential" or (self.blocks == 1 and not self.air_heights)
+
     def __post_init__(self):
         require_in_range("blocks", self.blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_one_of("curriculum", self.curriculum, CURRICULA)
@@ -359,7 +365,7 @@ class TrainConfig:
             require_positive(self, "devices")
         if self.advance_patience is not None:
             require_positive(self, "advance_patience")
-            if self.curriculum != "sequential" or (self.blocks == 1 and not self.air_heights):
+            if self.has_one_stage:
                 raise ValueError("advance_patience: this curriculum has one stage, which only --advance-threshold ends")
         heights = self.air_heights
         if heights and self.curriculum != "sequential":
@@ -370,9 +376,10 @@ class TrainConfig:
             raise ValueError(
                 f"rehearse_previous: only the sequential curriculum has a previous stage; got {self.curriculum}"
             )
-        if self.critic_warmup_steps and self.curriculum != "sequential":
+        if self.critic_warmup_steps and self.has_one_stage:
             raise ValueError(
-                f"critic_warmup_steps: only the sequential curriculum switches stages; got {self.curriculum}"
+                "critic_warmup_steps: only the sequential curriculum switches stages (to more than 1 block, or"
+                f" with air_heights); got {self.curriculum} to {self.blocks}"
             )
         if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
             raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")

@@ -2,9 +2,10 @@
 host loop that only logs, evaluates, checkpoints and switches curriculum stages.
 
 `make_train(config, stage)` returns pure functions: `init(key, agent, warmup) ->
-TrainState` and `train_chunk(TrainState) -> (TrainState, metrics)`, a `lax.scan` over iterations
-of (vmapped env step of all envs -> HER buffer insert -> K scanned SAC updates). The
-host loop compiles one chunk per stage ahead of time, with the state donated.
+TrainState` and `train_chunk(TrainState) -> (TrainState, metrics)`, a `lax.scan` over
+iterations of (vmapped env step of all envs -> HER buffer insert -> K scanned SAC
+updates). The host loop compiles one chunk per stage ahead of time, with the state
+donated.
 
   python -m stackjax.train --blocks 6                 # the paper's sequential curriculum
   python -m stackjax.train --preset smoke --blocks 2  # a CPU run of a few minutes

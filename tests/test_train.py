@@ -264,6 +264,7 @@ def test_rehearse_previous_trains_each_new_cube_beside_the_previous_count():
         ({"advance_patience": 2, "blocks": 1}, "advance_patience: this curriculum has one stage"),
         ({"rehearse_previous": True, "curriculum": "uniform"}, "rehearse_previous: only the sequential curriculum"),
         ({"critic_warmup_steps": 100, "curriculum": "direct"}, "critic_warmup_steps: only the sequential"),
+        ({"critic_warmup_steps": 100, "blocks": 1}, "critic_warmup_steps: only the sequential"),
         ({"critic_warmup_steps": -1}, "critic_warmup_steps must be an integer >= 0"),
     ],
 )
