@@ -22,7 +22,9 @@ from flax import struct
 
 from stackjax.cli import require_in_range
 from stackjax.config import BufferConfig
+from stackjax.env.goals import has_lifted_goal
 from stackjax.env.reward import compute_reward
+from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import ACTION_SIZE, BLOCK_FEATURES, GOAL_FEATURES, ROBOT_FEATURES, Observation
 
 _FLOAT_BYTES, _BOOL_BYTES, _INT_BYTES = 4, 1, 4
@@ -216,3 +218,19 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
         num_slots=k,
         her_ratio=her_ratio,
     )
+
+
+def describe_batch(batch: Transition) -> dict[str, jax.Array]:
+    """What the (relabelled) goals of a sampled batch ask for, as shares of it []:
+    `batch_lifted_goals` raise some cube more than half a cube above the table (into
+    the air or onto another cube: a grasp), `batch_placed` are met at the next
+    observation (reward >= 0), `batch_lifted_placed` both, the positive examples of a
+    lift. A policy that stops lifting stops producing the last."""
+    lifted = has_lifted_goal(batch.obs.goal, batch.obs.mask, min_lift=BLOCK_HALF)  # [B]
+    placed = batch.reward >= 0  # [B]
+    share = lambda x: jnp.mean(x.astype(jnp.float32))
+    return {
+        "batch_lifted_goals": share(lifted),
+        "batch_placed": share(placed),
+        "batch_lifted_placed": share(lifted & placed),
+    }

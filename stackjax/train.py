@@ -39,7 +39,7 @@ from stackjax.config import AgentConfig, BufferConfig, TrainConfig
 from stackjax.curriculum import Stage, make_stages
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.evaluate import make_evaluator, summarize
-from stackjax.her import BufferState, make_her_buffer
+from stackjax.her import BufferState, describe_batch, make_her_buffer
 from stackjax.logger import RunLogger, truncate_metrics
 from stackjax.provenance import device_name, utc_now, versions
 
@@ -139,7 +139,7 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh:
 
     def learn(agent: SACState, buffer_state: BufferState, key: jax.Array, train_actor: jax.Array):
         sample = lambda k: buffer.sample(buffer_state, k, batch_size)
-        return sac.update_many(agent, sample, key, num_updates, train_actor)
+        return sac.update_many(agent, sample, key, num_updates, train_actor, describe_batch)
 
     def iteration(state: TrainState, _):
         key, key_act, key_learn = jax.random.split(state.key, 3)

@@ -15,7 +15,7 @@ import pytest
 from stackjax.config import BufferConfig
 from stackjax.env.reward import compute_reward
 from stackjax.env.stack import Observation
-from stackjax.her import BufferState, bytes_per_transition, make_her_buffer
+from stackjax.her import BufferState, Transition, bytes_per_transition, describe_batch, make_her_buffer
 
 K = 3  # block slots, two of them active
 MASKS = np.array([[True, True, False], [True, False, True]])  # env e uses MASKS[e % 2]
@@ -397,3 +397,19 @@ def test_bad_sizes_raise(num_envs, max_episode_steps, num_slots, name):
     bad = {"num_envs": num_envs, "max_episode_steps": max_episode_steps, "num_slots": num_slots}[name]
     with pytest.raises(ValueError, match=rf"^{name} must be an integer >= 1; got {bad!r}$"):
         make_her_buffer(BufferConfig(capacity=10_000), num_envs, max_episode_steps, num_slots)
+
+
+def test_describe_batch_counts_lifted_goals_and_the_met_ones():
+    """Four transitions of two slots (slot 1 padded in the last): goals on the table
+    met, in the air met, in the air missed, and a padded slot's air goal (not counted)."""
+    half = 0.025
+    table, air = [0.0, 0.0, half], [0.0, 0.0, half + 0.1]
+    goal = jnp.array([[table, table], [air, table], [air, table], [table, air]])  # [4, 2, 3]
+    mask = jnp.array([[True, True], [True, True], [True, True], [True, False]])
+    reward = jnp.array([1.0, 0.0, -1.0, 1.0])
+    obs = as_obs(jnp.zeros((4, 10)), jnp.zeros((4, 2, 15)), goal, mask)
+    batch = Transition(obs=obs, action=jnp.zeros((4, 4)), reward=reward, next_obs=obs)
+    metrics = describe_batch(batch)
+    assert float(metrics["batch_lifted_goals"]) == pytest.approx(0.5)
+    assert float(metrics["batch_placed"]) == pytest.approx(0.75)
+    assert float(metrics["batch_lifted_placed"]) == pytest.approx(0.25)

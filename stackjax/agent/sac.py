@@ -186,15 +186,19 @@ class SAC:
         key: jax.Array,
         num_updates: int,
         train_actor: jax.Array | bool = True,
+        describe_batch: Callable[[Transition], dict] | None = None,
     ) -> tuple[SACState, dict]:
         """`num_updates` scanned updates, each on a fresh batch `sample(key)` (a key of
         each device's own); metrics are the mean over the updates, `skipped_updates`
-        their count."""
+        their count. `describe_batch` adds metrics of each batch (every device's mean)."""
 
         def body(state, key):
             key_sample, key_update = jax.random.split(key)
             batch = sample(parallel.device_key(key_sample, self.axis_name))
-            return self.update(state, batch, key_update, train_actor)
+            state, metrics = self.update(state, batch, key_update, train_actor)
+            if describe_batch is not None:
+                metrics |= parallel.mean(describe_batch(batch), self.axis_name)
+            return state, metrics
 
         state, metrics = jax.lax.scan(body, state, jax.random.split(key, num_updates))
         skipped = jnp.sum(metrics.pop("skipped_updates"))
