@@ -15,8 +15,23 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 import tyro
+import tyro._strings
 
 T = TypeVar("T")
+
+
+def _join_docstring_lines() -> None:
+    """tyro 1.0 joins a field docstring's lines before it dedents them, so each indented
+    continuation line of a class-body docstring starts a new line in --help. Dedenting
+    first gives one paragraph per blank-line-separated block, as written."""
+    join = tyro._strings.remove_single_line_breaks
+    if not getattr(join, "dedents_first", False):
+        dedented = lambda text: join(tyro._strings.dedent(text))
+        dedented.dedents_first = True
+        tyro._strings.remove_single_line_breaks = dedented
+
+
+_join_docstring_lines()
 
 
 def parse_or_exit(

@@ -369,7 +369,8 @@ def test_a_stop_after_an_evaluation_that_advances_waits_for_resume_in_the_next_s
     assert meta["progress"]["stage"] == 1 and meta["progress"]["env_steps"] == chunk
 
 
-def test_help_documents_every_flag(capsys):
+def test_help_documents_every_flag(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "300")  # wide enough that rich wraps no help line
     with pytest.raises(SystemExit) as exit:
         train_lib.main(["--help"])
     assert exit.value.code == 0
@@ -381,6 +382,8 @@ def test_help_documents_every_flag(capsys):
                  "--finger-kp"]:  # fmt: skip
         assert flag in text, flag
     assert "Parallel environments" in text  # field docstrings are the help
+    # A docstring's indented continuation lines join into one paragraph (stackjax.cli).
+    assert "saving a checkpoint after the running chunk" in text
 
 
 def test_smoke_preset_is_small_and_visits_every_stage():
