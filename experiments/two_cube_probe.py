@@ -5,8 +5,9 @@ https://arxiv.org/abs/1912.11032; `experiments/results/LOG.md`, 2026-12-16):
 - free starts: success (split by table and lifted goals) and the share of episodes
   ending with cube 0 / cube 1 at its goal;
 - free starts with cube 1 masked out of the observation, still on the table: cube 0
-  placed, split by its goal. A policy that places cube 0 only with cube 1 hidden has
-  an attention that cannot yet tell the cubes apart;
+  placed, split by its goal, and for goals more than DELTA up whether it rose and by
+  how much it missed. A policy that places cube 0 only with cube 1 hidden has an
+  attention that cannot yet tell the cubes apart;
 - placed starts (the cube whose goal is not the highest starts at it): success, split by
   table and lifted goals. These are the second placement of a free episode on its own.
 
@@ -31,7 +32,8 @@ import tyro
 from stackjax.agent.sac import SAC, SACState
 from stackjax.cli import exit_with_error, parse_or_exit, require_positive
 from stackjax.config import Impl, StartConfig
-from stackjax.env.reward import blocks_placed
+from stackjax.env.reward import DELTA, blocks_placed
+from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import Observation, StackEnv
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize
 from stackjax.provenance import stamp
@@ -77,11 +79,21 @@ def placed_at_end(result: dict) -> np.ndarray:
 
 def cube0_placed_summary(result: dict) -> dict:
     """The share of episodes ending with cube 0 placed, overall and split by its goal
-    (on the table, lifted, more than DELTA up), as `summarize` splits success."""
+    (on the table, lifted, more than DELTA up), as `summarize` splits success; and of
+    the episodes with a goal more than DELTA up, the share in which cube 0 rose more
+    than DELTA above the table at some step (rose but not placed: dropped or missed)
+    and the median of its last position's miss in the plane and in height (m, below
+    the goal negative)."""
     summary = summarize({**result, "success": placed_at_end(result)[:, 0]})
-    return {
-        key.replace("success", "cube0_placed"): value for key, value in summary.items() if key.startswith("success")
-    }
+    placed = {key.replace("success", "cube0_placed"): v for key, v in summary.items() if key.startswith("success")}
+    high = np.asarray(result["high_goal"])  # [E]
+    if high.any():
+        cube0 = np.asarray(result["block_pos"])[:, high, 0]  # [T, H, 3]
+        miss = cube0[-1] - np.asarray(result["goals"])[high, 0]  # [H, 3]
+        placed["cube0_rose_high_goals"] = float(np.mean(cube0[..., 2].max(0) > BLOCK_HALF + DELTA))
+        placed["cube0_miss_xy_high_goals"] = float(np.median(np.linalg.norm(miss[:, :2], axis=-1)))
+        placed["cube0_miss_z_high_goals"] = float(np.median(miss[:, 2]))
+    return placed
 
 
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:

@@ -207,3 +207,32 @@ def test_sweep_refuses_to_resume_from_a_dir_without_checkpoints(tmp_path, capsys
         sweep.main(["--out-dir", str(tmp_path / "sweep"), "--resume-from", str(tmp_path), "--runs", "a: --seed 0"])
     err = capsys.readouterr().err.strip()
     assert exit.value.code == 2 and "--resume-from" in err and "no checkpoints" in err and len(err.splitlines()) == 1
+
+
+def test_cube0_summary_splits_placed_and_risen_cubes_by_goal():
+    """Three episodes with cube 0's goal 10 cm up: placed there; lifted to 10 cm and
+    dropped; never lifted. One more with a table goal, placed."""
+    half, up = 0.025, 0.125
+    goals = np.array([[[0, 0, up], [0.2, 0, half]]] * 3 + [[[0, 0, half], [0.2, 0, half]]])  # [E=4, K=2, 3]
+    start = np.tile(np.array([[0.1, 0, half], [0.2, 0, half]]), (4, 1, 1))  # every cube on the table
+    end = start.copy()
+    end[0, 0], end[3, 0] = [0, 0, up], [0, 0, half]  # episodes 0 and 3 end with cube 0 at its goal
+    middle = end.copy()
+    middle[1, 0] = [0.05, 0, up]  # episode 1 lifts cube 0 and then drops it
+    result = {
+        "block_pos": np.stack([start, middle, end]),  # [T=3, E, K, 3]
+        "goals": goals,
+        "masks": np.ones((4, 2), bool),
+        "success": np.zeros(4, bool),  # replaced by cube 0's placement
+        "blocks_placed": np.zeros(4),
+        "lifted_goal": np.array([True, True, True, False]),
+        "high_goal": np.array([True, True, True, False]),
+    }
+    summary = two_cube_probe.cube0_placed_summary(result)
+    assert summary["cube0_placed_rate"] == pytest.approx(0.5)
+    assert summary["cube0_placed_high_goals"] == pytest.approx(1 / 3)
+    assert summary["cube0_placed_table_goals"] == pytest.approx(1.0)
+    assert summary["cube0_rose_high_goals"] == pytest.approx(2 / 3)
+    # last positions' misses: 0 (placed), and 0.1 m in the plane and 0.1 m low twice
+    assert summary["cube0_miss_xy_high_goals"] == pytest.approx(0.1)
+    assert summary["cube0_miss_z_high_goals"] == pytest.approx(-0.1)
