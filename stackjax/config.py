@@ -256,10 +256,18 @@ class BufferConfig:
     """Relabel a transition only if some block moves (1 cm or more) between its step and
     the future step whose positions become the goal: goals from a still scene are met
     from the start and reward only keeping the gripper away (SPEC section 9's pitfall)."""
+    distractor_prob: float = 0.0
+    """Fraction of sampled transitions, of episodes with fewer active cubes than the
+    stage's scene, that get a hindsight distractor: one more cube at rest at its own
+    goal on the table, clear of every cube, goal and the gripper, in their observations
+    (the episode would have gone the same beside it). It shows a policy that a placed
+    cube changes nothing: without it, the stage-1 policy drops a held cube as soon as a
+    second cube appears (experiments/results/LOG.md, 2026-12-17)."""
 
     def __post_init__(self):
         require_positive(self, "capacity")
         require_probability("her_ratio", self.her_ratio)
+        require_probability("distractor_prob", self.distractor_prob)
 
 
 Curriculum = Literal["sequential", "uniform", "direct"]

@@ -22,13 +22,22 @@ from flax import struct
 
 from stackjax.cli import require_in_range
 from stackjax.config import BufferConfig
-from stackjax.env.goals import has_lifted_goal
+from stackjax.env.goals import centre_box, has_lifted_goal
 from stackjax.env.reward import compute_reward
 from stackjax.env.scene import BLOCK_HALF
-from stackjax.env.stack import ACTION_SIZE, BLOCK_FEATURES, GOAL_FEATURES, ROBOT_FEATURES, Observation
+from stackjax.env.stack import (
+    ACTION_SIZE,
+    BLOCK_FEATURES,
+    GOAL_FEATURES,
+    ROBOT_FEATURES,
+    Observation,
+    resting_block_features,
+)
 
 _FLOAT_BYTES, _BOOL_BYTES, _INT_BYTES = 4, 1, 4
 MOVED = 0.01  # m a block must move for `relabel_moved_only` to relabel with its position
+DISTRACTOR_CLEARANCE = 0.1  # m in the plane: two cube widths, out of the fingers' reach
+DISTRACTOR_CANDIDATES = 8  # table positions drawn per transition; the first clear one is used
 
 
 @struct.dataclass
@@ -97,10 +106,14 @@ def bytes_per_transition(num_slots: int, max_episode_steps: int) -> float:
     return row_bytes / t
 
 
-def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int, num_slots: int) -> HERBuffer:
+def make_her_buffer(
+    config: BufferConfig, num_envs: int, max_episode_steps: int, num_slots: int, num_cubes: int | None = None
+) -> HERBuffer:
     """A HER buffer for `num_envs` lockstep envs, episodes of up to `max_episode_steps`
     transitions and `num_slots` (K) block slots. Capacity rounds down to whole episode
-    rows per env; each env needs at least 2 rows (one complete while one is written)."""
+    rows per env; each env needs at least 2 rows (one complete while one is written).
+    `num_cubes` (the scene's cubes, default K) bounds the active cubes a hindsight
+    distractor (`config.distractor_prob`) may make."""
     require_in_range("num_envs", num_envs, 1, math.inf)
     require_in_range("max_episode_steps", max_episode_steps, 1, math.inf)
     require_in_range("num_slots", num_slots, 1, math.inf)
@@ -113,6 +126,7 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
         )
     num_rows = e * rows_per_env
     her_ratio = float(config.her_ratio)
+    num_cubes = k if num_cubes is None else num_cubes
 
     def init() -> BufferState:
         return BufferState(
@@ -170,7 +184,7 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
         )
 
     def sample(state: BufferState, key: jax.Array, batch_size: int) -> Transition:
-        key_index, key_her, key_future = jax.random.split(key, 3)
+        key_index, key_her, key_future, key_distractor = jax.random.split(key, 4)
         length = state.length  # [R]
         ends = jnp.cumsum(length)  # [R] transitions up to and including each row
         total = jnp.maximum(ends[-1], 1)  # an empty buffer samples garbage rather than failing
@@ -196,6 +210,8 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
         goal = jnp.where(relabel[:, None, None], achieved, state.goal[row])  # [B, K, 3]
         obs = Observation(robot=state.robot[row, t], blocks=state.blocks[row, t], goal=goal, mask=mask)
         next_obs = Observation(robot=state.robot[row, t + 1], blocks=state.blocks[row, t + 1], goal=goal, mask=mask)
+        if config.distractor_prob > 0:  # static
+            obs, next_obs = add_distractor(key_distractor, obs, next_obs, config.distractor_prob, num_cubes)
         reward = compute_reward(next_obs.block_pos, next_obs.gripper_pos, goal, mask)  # [B]
         return Transition(obs=obs, action=state.action[row, t], reward=reward, next_obs=next_obs)
 
@@ -218,6 +234,43 @@ def make_her_buffer(config: BufferConfig, num_envs: int, max_episode_steps: int,
         num_slots=k,
         her_ratio=her_ratio,
     )
+
+
+def add_distractor(
+    key: jax.Array, obs: Observation, next_obs: Observation, prob: float, num_cubes: int
+) -> tuple[Observation, Observation]:
+    """With probability `prob`, a transition [B] whose episode has fewer than `num_cubes`
+    active cubes gets one more in its first empty slot: at rest on the table at its own
+    goal, at least DISTRACTOR_CLEARANCE in the plane from every active cube (before and
+    after), every goal and the gripper (before and after). Where none of
+    DISTRACTOR_CANDIDATES draws is that clear, the transition stays as it was."""
+    key_use, key_xy = jax.random.split(key)
+    batch, k = obs.mask.shape
+    slot = jnp.argmax(~obs.mask, axis=-1)  # [B] the first empty slot
+    room = (jnp.sum(obs.mask, axis=-1) < num_cubes) & jnp.any(~obs.mask, axis=-1)  # [B]
+    low, high = centre_box()
+    xy = jax.random.uniform(key_xy, (batch, DISTRACTOR_CANDIDATES, 2), minval=low, maxval=high)  # [B, C, 2]
+    # What the distractor must keep clear of: cubes and goals (inactive slots far away), gripper.
+    far = jnp.where(obs.mask[..., None], 0.0, jnp.inf)  # [B, K, 1]
+    others = [obs.block_pos[..., :2] + far, next_obs.block_pos[..., :2] + far, obs.goal[..., :2] + far]
+    others += [obs.gripper_pos[:, None, :2], next_obs.gripper_pos[:, None, :2]]
+    others = jnp.concatenate(others, axis=1)  # [B, 3K + 2, 2]
+    gap = jnp.min(jnp.linalg.norm(xy[:, :, None] - others[:, None], axis=-1), axis=-1)  # [B, C]
+    clear = gap >= DISTRACTOR_CLEARANCE
+    first = jnp.argmax(clear, axis=-1)  # [B]
+    pos = jnp.concatenate([xy[jnp.arange(batch), first], jnp.full((batch, 1), BLOCK_HALF)], axis=-1)  # [B, 3]
+    use = jax.random.bernoulli(key_use, prob, (batch,)) & room & jnp.any(clear, axis=-1)
+    into = use[:, None] & (jnp.arange(k) == slot[:, None])  # [B, K]
+
+    def with_cube(o: Observation) -> Observation:
+        features = resting_block_features(pos, o.robot)  # [B, 15]
+        return o.replace(
+            blocks=jnp.where(into[..., None], features[:, None], o.blocks),
+            goal=jnp.where(into[..., None], pos[:, None], o.goal),
+            mask=o.mask | into,
+        )
+
+    return with_cube(obs), with_cube(next_obs)
 
 
 def describe_batch(batch: Transition) -> dict[str, jax.Array]:

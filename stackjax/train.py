@@ -124,7 +124,7 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh:
         eval_env = StackEnv(stage.eval_env, num_worlds=config.eval_episodes)
     sac = SAC(config.agent, config.blocks, axis_name=axis)
     local_buffer = dataclasses.replace(config.buffer, capacity=config.buffer.capacity // devices)
-    buffer = make_her_buffer(local_buffer, num_envs, env.max_episode_steps, env.num_slots)
+    buffer = make_her_buffer(local_buffer, num_envs, env.max_episode_steps, env.num_slots, env.num_blocks)
 
     def init(key: jax.Array, agent: SACState, warmup: jax.Array) -> TrainState:
         """`warmup` []: the first vectorised env steps in which only the critics learn

@@ -15,6 +15,7 @@ from stackjax.env.stack import (
     ROBOT_FEATURES,
     StackEnv,
     quat_to_euler,
+    resting_block_features,
     to_gymnasium_dict,
 )
 
@@ -37,6 +38,18 @@ def test_reset_shapes_padding_and_mask(env2_steps):
     np.testing.assert_allclose(obs.blocks[:, :2, 3:6], obs.block_pos[:, :2] - obs.gripper_pos[:, None], atol=1e-6)
     assert not state.truncated.any() and (state.step_count == 0).all()
     assert (state.reward == -2).all()
+
+
+def test_resting_block_features_match_the_observation_of_a_cube_at_rest(env2_steps):
+    """A cube the moving gripper does not touch is at rest: its observed features are
+    those `resting_block_features` makes up for a hindsight distractor."""
+    reset, step = env2_steps
+    state = reset(jax.random.split(jax.random.key(3), B))
+    state = step(state, jnp.tile(jnp.array([0.0, 0.0, 1.0, 1.0]), (B, 1)))  # the hand rises, fingers open
+    obs = state.obs
+    assert float(jnp.min(obs.robot[:, 7])) > 1e-3  # the hand moves up: the velocity features matter
+    made_up = resting_block_features(obs.block_pos[:, :2], obs.robot[:, None])  # [B, 2, 15]
+    np.testing.assert_allclose(obs.blocks[:, :2], made_up, atol=1e-3)  # the cubes settle by 0.2 mm a step
 
 
 def test_step_moves_gripper_by_action_and_auto_resets(env2, env2_steps):

@@ -12,10 +12,21 @@ import jax.numpy as jnp
 import numpy as np
 import pytest
 
+from stackjax import her
 from stackjax.config import BufferConfig
+from stackjax.env.goals import centre_box
 from stackjax.env.reward import compute_reward
-from stackjax.env.stack import Observation
-from stackjax.her import BufferState, Transition, bytes_per_transition, describe_batch, make_her_buffer
+from stackjax.env.scene import BLOCK_HALF
+from stackjax.env.stack import Observation, resting_block_features
+from stackjax.her import (
+    DISTRACTOR_CLEARANCE,
+    BufferState,
+    Transition,
+    add_distractor,
+    bytes_per_transition,
+    describe_batch,
+    make_her_buffer,
+)
 
 K = 3  # block slots, two of them active
 MASKS = np.array([[True, True, False], [True, False, True]])  # env e uses MASKS[e % 2]
@@ -413,3 +424,75 @@ def test_describe_batch_counts_lifted_goals_and_the_met_ones():
     assert float(metrics["batch_lifted_goals"]) == pytest.approx(0.5)
     assert float(metrics["batch_placed"]) == pytest.approx(0.75)
     assert float(metrics["batch_lifted_placed"]) == pytest.approx(0.25)
+
+
+# -- hindsight distractors -------------------------------------------------------------
+
+
+def one_cube_transitions(batch=256, slots=3, seed=0):
+    """Transitions of one active cube (slot 0) held by the gripper somewhere over the
+    table, its goal on the table too, so the distractor has to keep clear of them."""
+    key_cube, key_goal, key_move = jax.random.split(jax.random.key(seed), 3)
+    low, high = centre_box()
+    xy = jax.random.uniform(key_cube, (batch, 2), minval=low, maxval=high)
+    cube = jnp.concatenate([xy, jnp.full((batch, 1), 0.1)], -1)
+    goal = jnp.concatenate([jax.random.uniform(key_goal, (batch, 2), minval=low, maxval=high), cube[:, 2:]], -1)
+    moved = cube + jax.random.uniform(key_move, (batch, 3), minval=-0.02, maxval=0.02)
+    mask = jnp.broadcast_to(jnp.arange(slots) == 0, (batch, slots))
+
+    def obs_at(cube_pos):
+        robot = jnp.zeros((batch, 10)).at[:, :3].set(cube_pos).at[:, 5:8].set(0.01)  # holding it, moving
+        blocks = jnp.zeros((batch, slots, 15)).at[:, 0].set(resting_block_features(cube_pos, robot) + 0.3)
+        goals = jnp.zeros((batch, slots, 3)).at[:, 0].set(goal)
+        return Observation(robot=robot, blocks=blocks, goal=goals, mask=mask)
+
+    return obs_at(cube), obs_at(moved)
+
+
+def test_distractor_rests_at_its_goal_clear_of_the_scene_in_both_observations():
+    obs, next_obs = one_cube_transitions()
+    new, new_next = add_distractor(jax.random.key(1), obs, next_obs, 1.0, num_cubes=2)
+    np.testing.assert_array_equal(new.mask, np.tile([True, True, False], (256, 1)))
+    np.testing.assert_array_equal(new_next.mask, new.mask)
+    pos = new.goal[:, 1]  # [B, 3] its goal is where it rests, on the table
+    np.testing.assert_allclose(new.blocks[:, 1, :3], pos)
+    np.testing.assert_allclose(new_next.blocks[:, 1, :3], pos)
+    np.testing.assert_allclose(pos[:, 2], BLOCK_HALF)
+    low, high = centre_box()
+    assert np.all((pos[:, :2] >= low) & (pos[:, :2] <= high))
+    np.testing.assert_allclose(new.blocks[:, 1], resting_block_features(pos, obs.robot), atol=1e-6)
+    np.testing.assert_allclose(new_next.blocks[:, 1], resting_block_features(pos, next_obs.robot), atol=1e-6)
+    for o in (obs, next_obs):  # clear of the cube (before and after), its goal and the gripper
+        for point in (o.block_pos[:, 0, :2], o.goal[:, 0, :2], o.gripper_pos[:, :2]):
+            assert np.all(np.linalg.norm(pos[:, :2] - point, axis=-1) >= DISTRACTOR_CLEARANCE)
+    # Slot 0 and the empty slot 2 are untouched.
+    np.testing.assert_array_equal(new.blocks[:, 0], obs.blocks[:, 0])
+    np.testing.assert_array_equal(new.goal[:, 0], obs.goal[:, 0])
+    assert np.all(new.blocks[:, 2] == 0) and np.all(new.goal[:, 2] == 0)
+    # Placed, so the reward of the augmented scene counts it as met: only cube 0 can be off.
+    before = compute_reward(next_obs.block_pos, next_obs.gripper_pos, next_obs.goal, next_obs.mask)
+    after = compute_reward(new_next.block_pos, new_next.gripper_pos, new_next.goal, new_next.mask)
+    np.testing.assert_array_equal(after, before)
+
+
+def test_distractor_only_where_the_scene_has_room_and_at_its_rate(monkeypatch):
+    obs, next_obs = one_cube_transitions(batch=4000)
+    full, _ = add_distractor(jax.random.key(2), obs, next_obs, 1.0, num_cubes=1)  # 1 cube already fills the scene
+    np.testing.assert_array_equal(full.mask, obs.mask)
+    monkeypatch.setattr(her, "DISTRACTOR_CLEARANCE", 0.0)  # every draw is clear: the rate alone decides
+    half, _ = her.add_distractor(jax.random.key(3), obs, next_obs, 0.5, num_cubes=2)
+    assert abs(float(np.mean(half.mask[:, 1])) - 0.5) < 0.04  # 5 standard errors at 4000
+    monkeypatch.setattr(her, "DISTRACTOR_CLEARANCE", 10.0)  # nowhere on the table is that clear
+    crowded, crowded_next = her.add_distractor(jax.random.key(4), obs, next_obs, 1.0, num_cubes=2)
+    np.testing.assert_array_equal(crowded.blocks, obs.blocks)
+    np.testing.assert_array_equal(crowded_next.mask, next_obs.mask)
+
+
+def test_buffer_samples_with_distractors_reward_the_augmented_scene():
+    buffer = make_her_buffer(BufferConfig(capacity=4 * 6 * 3, her_ratio=0.8, distractor_prob=1.0), 4, 6, K, num_cubes=K)
+    state, _ = fill(buffer, LENGTHS, 40)
+    batch = draw(buffer, state, 2000)
+    assert np.all(batch.obs.mask.sum(-1) == 3)  # every synthetic episode has 2 of 3 slots active: now 3
+    np.testing.assert_array_equal(batch.obs.mask, batch.next_obs.mask)
+    nxt = batch.next_obs
+    np.testing.assert_array_equal(batch.reward, compute_reward(nxt.block_pos, nxt.gripper_pos, nxt.goal, nxt.mask))

@@ -66,7 +66,7 @@ def _sample_separated(key, low, high, num_slots, occupied=None, clearance=None):
     return placed
 
 
-def _centre_box():
+def centre_box():
     """The square of half-side SPAWN_RANGE around the gripper's start xy."""
     centre = jnp.array(GRIPPER_START[:2])
     return centre - SPAWN_RANGE, centre + SPAWN_RANGE
@@ -74,7 +74,7 @@ def _centre_box():
 
 def tower_goals(key, num_active, num_slots):
     """One tower: a base uniform on the table, block i at level i."""
-    low, high = _centre_box()
+    low, high = centre_box()
     base = jax.random.uniform(key, (2,), minval=low, maxval=high)
     levels = jnp.arange(num_slots)
     xy = jnp.broadcast_to(base, (num_slots, 2))
@@ -85,7 +85,7 @@ def pick_and_place_goals(key, num_active, num_slots, air_height=AIR_HEIGHT):
     """Block 0 on the table or, with probability 0.5, up to `air_height` in the air; the
     others on the table apart from each other (SPEC: pick-and-place, and with 2 blocks)."""
     key_xy, key_air, key_height = jax.random.split(key, 3)
-    low, high = _centre_box()
+    low, high = centre_box()
     xy = _sample_separated(key_xy, low, high, num_slots)
     lifted = jax.random.uniform(key_air) < AIR_PROBABILITY
     lift = jnp.where(lifted, jax.random.uniform(key_height, maxval=air_height), 0.0)
@@ -100,7 +100,7 @@ def num_towers(num_active):
 
 def multi_tower_goals(key, num_active, num_slots):
     """k tower bases apart from each other; blocks assigned round-robin to the towers."""
-    low, high = _centre_box()
+    low, high = centre_box()
     bases = _sample_separated(key, low, high, 3)
     k = num_towers(num_active)
     slot = jnp.arange(num_slots)
@@ -117,7 +117,7 @@ def pyramid_goals(key, num_active, num_slots):
     length = jnp.max(jnp.where(jnp.arange(num_slots) < num_active, offset, 0.0))
     along_y = jax.random.bernoulli(key_axis)
     extent = jnp.where(along_y, jnp.array([0.0, 1.0]), jnp.array([1.0, 0.0])) * length
-    low, high = _centre_box()
+    low, high = centre_box()
     corner = jax.random.uniform(key_corner, (2,), minval=low, maxval=high - extent)
     direction = extent / jnp.maximum(length, 1e-6)
     xy = corner + offset[:, None] * direction

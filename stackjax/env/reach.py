@@ -44,6 +44,7 @@ class PointReach:
 
     def __init__(self, num_slots: int = 1, dt: float = 0.04):
         self.num_slots = num_slots
+        self.num_blocks = 1
         self.dt = dt
         self.max_episode_steps = STEPS_PER_BLOCK
 

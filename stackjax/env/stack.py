@@ -57,6 +57,14 @@ class Observation:
         return self.blocks[..., :3]
 
 
+def resting_block_features(pos: jax.Array, robot: jax.Array) -> jax.Array:
+    """The features [..., 15] of an upright cube at rest at `pos` [..., 3], seen from
+    the robot features [..., 10], laid out as `StackEnv._observe` lays them out."""
+    grip_pos, grip_vel_dt = robot[..., :3], robot[..., 5:8]
+    zeros = jnp.zeros_like(pos)
+    return jnp.concatenate([pos, pos - grip_pos, zeros, -jnp.broadcast_to(grip_vel_dt, pos.shape), zeros], axis=-1)
+
+
 @struct.dataclass
 class State:
     """One environment's state. `obs` is what the agent acts on next (after an
