@@ -33,7 +33,8 @@ for checkpoint in sys.argv[1:]:
     up = z > BLOCK_HALF + DELTA  # [T, E]
     rose = up.any(0)
     end_up = up[-1]
-    dist_end = np.linalg.norm(np.asarray(result["block_pos"])[-1, :, 0] - goal, axis=-1)
+    end = np.asarray(result["block_pos"])[-1, :, 0]  # [E, 3] cube 0's last position
+    dist_end = np.linalg.norm(end - goal, axis=-1)
     finger_up = action[..., 3][up & high[None]]  # finger command while cube 0 is up, high-goal episodes
     up_steps = up[:, high].sum(0)
     row = {
@@ -47,11 +48,9 @@ for checkpoint in sys.argv[1:]:
         "finger_cmd_while_up_mean": float(finger_up.mean()) if finger_up.size else None,
         "finger_cmd_while_up_share_below_-0.5": float((finger_up < -0.5).mean()) if finger_up.size else None,
         "dist_end_high_median_m": float(np.median(dist_end[high])),
-        "dz_end_high_median_m": float(np.median((np.asarray(result["block_pos"])[-1, :, 0, 2] - goal[:, 2])[high])),
-        "dxy_end_high_median_m": float(
-            np.median(np.linalg.norm((np.asarray(result["block_pos"])[-1, :, 0, :2] - goal[:, :2])[high], axis=-1))
-        ),
+        "dz_end_high_median_m": float(np.median((end[:, 2] - goal[:, 2])[high])),
+        "dxy_end_high_median_m": float(np.median(np.linalg.norm(end[high, :2] - goal[high, :2], axis=-1))),
         "goal_z_high": np.round(goal[high, 2], 3).tolist(),
-        "z_end_high": np.round(np.asarray(result["block_pos"])[-1, high, 0, 2], 3).tolist(),
+        "z_end_high": np.round(end[high, 2], 3).tolist(),
     }
     print(json.dumps(row), flush=True)
