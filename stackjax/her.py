@@ -127,6 +127,7 @@ def make_her_buffer(
     num_rows = e * rows_per_env
     her_ratio = float(config.her_ratio)
     num_cubes = k if num_cubes is None else num_cubes
+    require_in_range("num_cubes", num_cubes, 1, k)
 
     def init() -> BufferState:
         return BufferState(
@@ -247,7 +248,7 @@ def add_distractor(
     key_use, key_xy = jax.random.split(key)
     batch, k = obs.mask.shape
     slot = jnp.argmax(~obs.mask, axis=-1)  # [B] the first empty slot
-    room = (jnp.sum(obs.mask, axis=-1) < num_cubes) & jnp.any(~obs.mask, axis=-1)  # [B]
+    room = jnp.sum(obs.mask, axis=-1) < num_cubes  # [B] (num_cubes <= K: an empty slot exists)
     low, high = centre_box()
     xy = jax.random.uniform(key_xy, (batch, DISTRACTOR_CANDIDATES, 2), minval=low, maxval=high)  # [B, C, 2]
     # What the distractor must keep clear of: cubes and goals (inactive slots far away), gripper.
