@@ -11,6 +11,10 @@ https://arxiv.org/abs/1912.11032; `experiments/results/LOG.md`, 2026-12-16):
 - placed starts (the cube whose goal is not the highest starts at it): success, split by
   table and lifted goals. These are the second placement of a free episode on its own.
 
+Free starts with a goal more than DELTA up are also split by what came first: the cube
+with the table goal placed, or the other risen more than DELTA. Only the first order
+can succeed without putting the risen cube down again.
+
   python experiments/two_cube_probe.py checkpoints/pick_and_place1 RUN_DIR... \
       --out experiments/results/RUN/probes.json
 
@@ -96,6 +100,41 @@ def cube0_placed_summary(result: dict) -> dict:
     return placed
 
 
+def first_step(event: np.ndarray) -> np.ndarray:
+    """The first step at which `event` [T, E] holds in each episode, T where it never does [E]."""
+    return np.where(event.any(0), event.argmax(0), len(event))
+
+
+def high_goal_order(result: dict) -> dict:
+    """Of the episodes with a goal more than DELTA up, the shares in which the cube with
+    the table goal was placed before the other rose more than DELTA above the table, in
+    which it rose first, and in which neither happened (summing to 1); with each order's
+    success rate."""
+    high = np.asarray(result["high_goal"])  # [E]
+    if not high.any():
+        return {}
+    goals = np.asarray(result["goals"])[high]  # [H, K, 3]
+    cubes = np.asarray(result["block_pos"])[:, high]  # [T, H, K, 3]
+    success = np.asarray(result["success"])[high]  # [H]
+    episode = np.arange(len(goals))
+    air = goals[..., 2].argmax(-1)  # [H] the cube lifted into the air
+    table = 1 - air  # pick-and-place with 2 cubes: the other goal rests on the table
+    placed = np.linalg.norm(cubes[:, episode, table] - goals[episode, table], axis=-1) < DELTA  # [T, H]
+    rose = cubes[:, episode, air, 2] > BLOCK_HALF + DELTA  # [T, H]
+    placed_at, rose_at = first_step(placed), first_step(rose)
+    orders = {
+        "table_placed_first": placed_at < rose_at,
+        "air_rose_first": (rose_at <= placed_at) & (rose_at < len(rose)),  # a tie counts here
+        "neither": (placed_at == len(placed)) & (rose_at == len(rose)),
+    }
+    summary = {}
+    for name, episodes in orders.items():
+        summary[f"{name}_share"] = float(episodes.mean())
+        if episodes.any():
+            summary[f"{name}_success"] = float(success[episodes].mean())
+    return summary
+
+
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:
     sac, agent, trained = load_policy(checkpoint, 2)
     env = policy_env(sac, trained, "pick_and_place", 2, args.episodes, args.impl)
@@ -110,6 +149,7 @@ def probe(checkpoint: pathlib.Path, args: Args) -> dict:
         "policy": str(checkpoint),
         "episodes": args.episodes,
         "free": {**summarize(free), "cube0_placed": float(cube0), "cube1_placed": float(cube1)},
+        "free_high_goal_order": high_goal_order(free),
         "cube1_hidden": cube0_placed_summary(hidden),
         # cubes at their goals after the first step: 1 if the placed start took
         "placed_starts": {**summarize(from_placed), "placed_after_first_step": float(from_placed["placed"][0].mean())},

@@ -263,11 +263,21 @@ class BufferConfig:
     (the episode would have gone the same beside it). It shows a policy that a placed
     cube changes nothing: without it, the stage-1 policy drops a held cube as soon as a
     second cube appears (experiments/results/LOG.md, 2026-12-17)."""
+    distractor_air_prob: float = 0.0
+    """Of the hindsight distractors beside goals that all rest on the table, the share
+    whose goal is up in the air (by U(0.05, 0.45) m, over another clear table point),
+    unmet, instead of where the cube rests. It shows the order that pick-and-place with 2
+    cubes needs: place the cube with the table goal first, then lift the other. Without
+    it, free starts with a goal more than 5 cm up never place the table cube first
+    (experiments/results/LOG.md, 2026-12-17, twelfth session)."""
 
     def __post_init__(self):
         require_positive(self, "capacity")
         require_probability("her_ratio", self.her_ratio)
         require_probability("distractor_prob", self.distractor_prob)
+        require_probability("distractor_air_prob", self.distractor_air_prob)
+        if self.distractor_air_prob > 0 and self.distractor_prob == 0:
+            raise ValueError("distractor_air_prob: needs --distractor-prob above 0, which adds the distractors")
 
 
 Curriculum = Literal["sequential", "uniform", "direct"]

@@ -21,9 +21,9 @@ import jax.numpy as jnp
 from flax import struct
 
 from stackjax.cli import require_in_range
-from stackjax.config import BufferConfig
+from stackjax.config import AIR_HEIGHT, BufferConfig
 from stackjax.env.goals import centre_box, has_lifted_goal
-from stackjax.env.reward import compute_reward
+from stackjax.env.reward import DELTA, compute_reward
 from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import (
     ACTION_SIZE,
@@ -212,7 +212,9 @@ def make_her_buffer(
         obs = Observation(robot=state.robot[row, t], blocks=state.blocks[row, t], goal=goal, mask=mask)
         next_obs = Observation(robot=state.robot[row, t + 1], blocks=state.blocks[row, t + 1], goal=goal, mask=mask)
         if config.distractor_prob > 0:  # static
-            obs, next_obs = add_distractor(key_distractor, obs, next_obs, config.distractor_prob, num_cubes)
+            obs, next_obs = add_distractor(
+                key_distractor, obs, next_obs, config.distractor_prob, num_cubes, config.distractor_air_prob
+            )
         reward = compute_reward(next_obs.block_pos, next_obs.gripper_pos, goal, mask)  # [B]
         return Transition(obs=obs, action=state.action[row, t], reward=reward, next_obs=next_obs)
 
@@ -238,15 +240,19 @@ def make_her_buffer(
 
 
 def add_distractor(
-    key: jax.Array, obs: Observation, next_obs: Observation, prob: float, num_cubes: int
+    key: jax.Array, obs: Observation, next_obs: Observation, prob: float, num_cubes: int, air_prob: float = 0.0
 ) -> tuple[Observation, Observation]:
     """With probability `prob`, a transition [B] whose episode has fewer than `num_cubes`
-    active cubes gets one more in its first empty slot: at rest on the table at its own
-    goal, at least DISTRACTOR_CLEARANCE in the plane from every active cube (before and
-    after), every goal and the gripper (before and after). Where none of
-    DISTRACTOR_CANDIDATES draws is that clear, the transition stays as it was."""
-    key_use, key_xy = jax.random.split(key)
+    active cubes gets one more in its first empty slot, at rest on the table at least
+    DISTRACTOR_CLEARANCE in the plane from every active cube (before and after), every
+    goal and the gripper (before and after). Its goal is where it rests (placed), or,
+    with probability `air_prob` where every active goal rests on the table, above
+    another such clear point by U(DELTA, AIR_HEIGHT) (unmet: pick-and-place with 2
+    cubes, seen while the other cube is placed first). Where fewer than the clear
+    points needed are among DISTRACTOR_CANDIDATES draws, the transition stays as it was."""
+    key_use, key_xy, key_air, key_lift = jax.random.split(key, 4)
     batch, k = obs.mask.shape
+    rows = jnp.arange(batch)
     slot = jnp.argmax(~obs.mask, axis=-1)  # [B] the first empty slot
     room = jnp.sum(obs.mask, axis=-1) < num_cubes  # [B] (num_cubes <= K: an empty slot exists)
     low, high = centre_box()
@@ -258,8 +264,15 @@ def add_distractor(
     others = jnp.concatenate(others, axis=1)  # [B, 3K + 2, 2]
     gap = jnp.min(jnp.linalg.norm(xy[:, :, None] - others[:, None], axis=-1), axis=-1)  # [B, C]
     clear = gap >= DISTRACTOR_CLEARANCE
-    first = jnp.argmax(clear, axis=-1)  # [B]
-    pos = jnp.concatenate([xy[jnp.arange(batch), first], jnp.full((batch, 1), BLOCK_HALF)], axis=-1)  # [B, 3]
+    first = jnp.argmax(clear, axis=-1)  # [B] the cube's point
+    pos = jnp.concatenate([xy[rows, first], jnp.full((batch, 1), BLOCK_HALF)], axis=-1)  # [B, 3]
+    # An air goal stands over the last clear point, which is another one where two are clear.
+    last = DISTRACTOR_CANDIDATES - 1 - jnp.argmax(clear[:, ::-1], axis=-1)  # [B]
+    air = jax.random.bernoulli(key_air, air_prob, (batch,)) & ~has_lifted_goal(obs.goal, obs.mask)
+    air &= last != first
+    lift = jax.random.uniform(key_lift, (batch,), minval=DELTA, maxval=AIR_HEIGHT)  # [B]
+    air_goal = jnp.concatenate([xy[rows, last], (BLOCK_HALF + lift)[:, None]], axis=-1)  # [B, 3]
+    goal = jnp.where(air[:, None], air_goal, pos)  # [B, 3]
     use = jax.random.bernoulli(key_use, prob, (batch,)) & room & jnp.any(clear, axis=-1)
     into = use[:, None] & (jnp.arange(k) == slot[:, None])  # [B, K]
 
@@ -267,7 +280,7 @@ def add_distractor(
         features = resting_block_features(pos, o.robot)  # [B, 15]
         return o.replace(
             blocks=jnp.where(into[..., None], features[:, None], o.blocks),
-            goal=jnp.where(into[..., None], pos[:, None], o.goal),
+            goal=jnp.where(into[..., None], goal[:, None], o.goal),
             mask=o.mask | into,
         )
 

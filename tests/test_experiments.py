@@ -236,3 +236,33 @@ def test_cube0_summary_splits_placed_and_risen_cubes_by_goal():
     # last positions' misses: 0 (placed), and 0.1 m in the plane and 0.1 m low twice
     assert summary["cube0_miss_xy_high_goals"] == pytest.approx(0.1)
     assert summary["cube0_miss_z_high_goals"] == pytest.approx(-0.1)
+
+
+def test_high_goal_order_tells_which_cube_moved_first():
+    """Four episodes, each with one goal 10 cm up (cube 0's in two, cube 1's in two):
+    table cube placed then air cube lifted (a success); air cube lifted first; table cube
+    placed and nothing lifted; nothing done. A fifth, with both goals on the table, is
+    left out."""
+    half, up = 0.025, 0.125
+    goal_pairs = [[[0, 0, up], [0.2, 0, half]], [[0, 0, half], [0.2, 0, up]]]
+    goals = np.array([goal_pairs[0], goal_pairs[1], goal_pairs[0], goal_pairs[1], [[0, 0, half], [0.2, 0, half]]])
+    start = np.tile(np.array([[0.1, 0.1, half], [0.3, 0.1, half]]), (5, 1, 1))  # [E=5, K=2, 3]
+    cubes = np.stack([start] * 3)  # [T=3, E, K, 3]
+    cubes[1:, 0, 1] = [0.2, 0, half]  # episode 0: cube 1 placed at step 1, cube 0 up at step 2
+    cubes[2, 0, 0] = [0, 0, up]
+    cubes[1:, 1, 1] = [0.3, 0.1, up]  # episode 1: cube 1 (the air goal) up first
+    cubes[2, 1, 0] = [0, 0, half]
+    cubes[2, 2, 1] = [0.2, 0, half]  # episode 2: cube 1 placed, cube 0 never up
+    result = {
+        "block_pos": cubes,
+        "goals": goals,
+        "success": np.array([True, False, False, False, True]),
+        "high_goal": np.array([True, True, True, True, False]),
+    }
+    order = two_cube_probe.high_goal_order(result)
+    assert order["table_placed_first_share"] == pytest.approx(0.5)
+    assert order["table_placed_first_success"] == pytest.approx(0.5)
+    assert order["air_rose_first_share"] == pytest.approx(0.25)
+    assert order["air_rose_first_success"] == pytest.approx(0.0)
+    assert order["neither_share"] == pytest.approx(0.25)
+    assert two_cube_probe.high_goal_order({**result, "high_goal": np.zeros(5, bool)}) == {}

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from stackjax import her
-from stackjax.config import BufferConfig
+from stackjax.config import AIR_HEIGHT, BufferConfig
 from stackjax.env.goals import centre_box
-from stackjax.env.reward import compute_reward
+from stackjax.env.reward import DELTA, compute_reward
 from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import Observation, resting_block_features
 from stackjax.her import (
@@ -429,14 +429,16 @@ def test_describe_batch_counts_lifted_goals_and_the_met_ones():
 # -- hindsight distractors -------------------------------------------------------------
 
 
-def one_cube_transitions(batch=256, slots=3, seed=0):
-    """Transitions of one active cube (slot 0) held by the gripper somewhere over the
-    table, its goal on the table too, so the distractor has to keep clear of them."""
+def one_cube_transitions(batch=256, slots=3, seed=0, goal_z=0.1):
+    """Transitions of one active cube (slot 0) held by the gripper 0.1 m up somewhere
+    over the table, its goal over the table too (at `goal_z`), so the distractor has to
+    keep clear of them."""
     key_cube, key_goal, key_move = jax.random.split(jax.random.key(seed), 3)
     low, high = centre_box()
     xy = jax.random.uniform(key_cube, (batch, 2), minval=low, maxval=high)
     cube = jnp.concatenate([xy, jnp.full((batch, 1), 0.1)], -1)
-    goal = jnp.concatenate([jax.random.uniform(key_goal, (batch, 2), minval=low, maxval=high), cube[:, 2:]], -1)
+    goal_xy = jax.random.uniform(key_goal, (batch, 2), minval=low, maxval=high)
+    goal = jnp.concatenate([goal_xy, jnp.full((batch, 1), goal_z)], -1)
     moved = cube + jax.random.uniform(key_move, (batch, 3), minval=-0.02, maxval=0.02)
     mask = jnp.broadcast_to(jnp.arange(slots) == 0, (batch, slots))
 
@@ -486,6 +488,38 @@ def test_distractor_only_where_the_scene_has_room_and_at_its_rate(monkeypatch):
     crowded, crowded_next = her.add_distractor(jax.random.key(4), obs, next_obs, 1.0, num_cubes=2)
     np.testing.assert_array_equal(crowded.blocks, obs.blocks)
     np.testing.assert_array_equal(crowded_next.mask, next_obs.mask)
+
+
+def test_air_distractor_rests_on_the_table_under_an_unmet_goal_beside_table_goals():
+    obs, next_obs = one_cube_transitions(goal_z=BLOCK_HALF)  # cube 0's goal on the table
+    new, new_next = add_distractor(jax.random.key(5), obs, next_obs, 1.0, num_cubes=2, air_prob=1.0)
+    added = np.asarray(new.mask[:, 1])
+    pos, goal = np.asarray(new.blocks[:, 1, :3]), np.asarray(new.goal[:, 1])  # [B, 3]
+    np.testing.assert_allclose(pos[added, 2], BLOCK_HALF)
+    air = added & (goal[:, 2] > BLOCK_HALF)
+    assert air.mean() > 0.8  # 8 draws seldom leave fewer than the two clear points it needs
+    np.testing.assert_allclose(goal[added & ~air], pos[added & ~air])  # otherwise placed
+    lift = goal[air, 2] - BLOCK_HALF
+    assert np.all((lift >= DELTA) & (lift <= AIR_HEIGHT)) and lift.max() - lift.min() > 0.2
+    assert np.all(np.linalg.norm(goal[air, :2] - pos[air, :2], axis=-1) > 0)  # over another point
+    for o in (obs, next_obs):  # the goal, too, stands clear of the cube, its goal and the gripper
+        for point in (o.block_pos[air, 0, :2], o.goal[air, 0, :2], o.gripper_pos[air, :2]):
+            assert np.all(np.linalg.norm(goal[air, :2] - point, axis=-1) >= DISTRACTOR_CLEARANCE)
+    np.testing.assert_array_equal(new_next.goal, new.goal)
+    # An air goal is unmet, so the augmented reward counts one more cube off its goal.
+    before = compute_reward(next_obs.block_pos, next_obs.gripper_pos, next_obs.goal, next_obs.mask)
+    after = compute_reward(new_next.block_pos, new_next.gripper_pos, new_next.goal, new_next.mask)
+    np.testing.assert_array_equal(np.asarray(after)[air], np.minimum(np.asarray(before)[air], 0) - 1)
+
+
+def test_air_distractor_only_beside_table_goals_and_at_its_rate(monkeypatch):
+    lifted, lifted_next = one_cube_transitions()  # cube 0's goal 0.1 m up: the distractor's stays placed
+    new, _ = add_distractor(jax.random.key(6), lifted, lifted_next, 1.0, num_cubes=2, air_prob=1.0)
+    np.testing.assert_allclose(new.goal[:, 1], new.blocks[:, 1, :3])
+    monkeypatch.setattr(her, "DISTRACTOR_CLEARANCE", 0.0)  # every draw is clear: the rates alone decide
+    obs, next_obs = one_cube_transitions(batch=4000, goal_z=BLOCK_HALF)
+    new, _ = her.add_distractor(jax.random.key(7), obs, next_obs, 1.0, num_cubes=2, air_prob=0.5)
+    assert abs(float(np.mean(new.goal[:, 1, 2] > BLOCK_HALF + DELTA)) - 0.5) < 0.04  # 5 standard errors
 
 
 def test_buffer_samples_with_distractors_reward_the_augmented_scene():

@@ -226,7 +226,7 @@ def mlp_checkpoint(tmp_path_factory):
     return tmp_path / "run"
 
 
-BAD_INPUT = [  # 38 cases over the four CLIs; the benchmarks' own are in test_benchmarks
+BAD_INPUT = [  # 39 cases over the four CLIs; the benchmarks' own are in test_benchmarks
     (train_lib, ["--blocks", "0"], "--blocks"),
     (train_lib, ["--blocks", "10"], "--blocks"),
     (train_lib, ["--num-envs", "0"], "--num-envs"),
@@ -247,6 +247,7 @@ BAD_INPUT = [  # 38 cases over the four CLIs; the benchmarks' own are in test_be
     (train_lib, ["--devices", "64"], "--devices"),  # more than JAX sees
     (train_lib, ["--max-minutes", "0"], "--max-minutes"),
     (train_lib, ["--run-dir", "{file}"], "--run-dir"),
+    (train_lib, ["--distractor-air-prob", "0.5"], "--distractor-air-prob"),  # without --distractor-prob
     (
         train_lib,
         ["--resume", "--run-dir", "{mlp}", "--arch", "renn", "--blocks", "2", "--curriculum", "direct"],
