@@ -250,7 +250,7 @@ def add_distractor(
     another such clear point by U(DELTA, AIR_HEIGHT) (unmet: pick-and-place with 2
     cubes, seen while the other cube is placed first). Where fewer than the clear
     points needed are among DISTRACTOR_CANDIDATES draws, the transition stays as it was."""
-    key_use, key_xy, key_air, key_lift = jax.random.split(key, 4)
+    key_use, key_xy = jax.random.split(key)
     batch, k = obs.mask.shape
     rows = jnp.arange(batch)
     slot = jnp.argmax(~obs.mask, axis=-1)  # [B] the first empty slot
@@ -266,13 +266,16 @@ def add_distractor(
     clear = gap >= DISTRACTOR_CLEARANCE
     first = jnp.argmax(clear, axis=-1)  # [B] the cube's point
     pos = jnp.concatenate([xy[rows, first], jnp.full((batch, 1), BLOCK_HALF)], axis=-1)  # [B, 3]
-    # An air goal stands over the last clear point, which is another one where two are clear.
-    last = DISTRACTOR_CANDIDATES - 1 - jnp.argmax(clear[:, ::-1], axis=-1)  # [B]
-    air = jax.random.bernoulli(key_air, air_prob, (batch,)) & ~has_lifted_goal(obs.goal, obs.mask)
-    air &= last != first
-    lift = jax.random.uniform(key_lift, (batch,), minval=DELTA, maxval=AIR_HEIGHT)  # [B]
-    air_goal = jnp.concatenate([xy[rows, last], (BLOCK_HALF + lift)[:, None]], axis=-1)  # [B, 3]
-    goal = jnp.where(air[:, None], air_goal, pos)  # [B, 3]
+    goal = pos  # [B, 3] placed
+    if air_prob > 0:  # static: without air goals, the keys and the work stay as they were
+        key_use, key_air, key_lift = jax.random.split(key_use, 3)
+        # An air goal stands over the last clear point, which is another one where two are clear.
+        last = DISTRACTOR_CANDIDATES - 1 - jnp.argmax(clear[:, ::-1], axis=-1)  # [B]
+        air = jax.random.bernoulli(key_air, air_prob, (batch,)) & ~has_lifted_goal(obs.goal, obs.mask)
+        air &= last != first
+        lift = jax.random.uniform(key_lift, (batch,), minval=DELTA, maxval=AIR_HEIGHT)  # [B]
+        air_goal = jnp.concatenate([xy[rows, last], (BLOCK_HALF + lift)[:, None]], axis=-1)  # [B, 3]
+        goal = jnp.where(air[:, None], air_goal, pos)
     use = jax.random.bernoulli(key_use, prob, (batch,)) & room & jnp.any(clear, axis=-1)
     into = use[:, None] & (jnp.arange(k) == slot[:, None])  # [B, K]
 
