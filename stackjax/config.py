@@ -264,12 +264,14 @@ class BufferConfig:
     cube changes nothing: without it, the stage-1 policy drops a held cube as soon as a
     second cube appears (experiments/results/LOG.md, 2026-12-17)."""
     distractor_air_prob: float = 0.0
-    """Of the hindsight distractors beside goals that all rest on the table, the share
-    whose goal is up in the air (by U(0.05, 0.45) m, over another clear table point),
-    unmet, instead of where the cube rests. It shows the order that pick-and-place with 2
-    cubes needs: place the cube with the table goal first, then lift the other. Without
-    it, free starts with a goal more than 5 cm up never place the table cube first
-    (experiments/results/LOG.md, 2026-12-17, twelfth session)."""
+    """Of the hindsight distractors beside goals that all rest on the table, while some
+    cube is not yet at its goal, the share whose goal is up in the air (by
+    U(0.05, 0.45) m, over another clear table point), unmet, instead of where the cube
+    rests. It shows the order that pick-and-place with 2 cubes needs: place the cube with
+    the table goal first, then lift the other. Without it, free starts with a goal more
+    than 5 cm up never place the table cube first (experiments/results/LOG.md,
+    2026-12-17, twelfth session); added after the placement too, it lost the lift
+    (thirteenth session)."""
 
     def __post_init__(self):
         require_positive(self, "capacity")

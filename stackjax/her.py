@@ -23,7 +23,7 @@ from flax import struct
 from stackjax.cli import require_in_range
 from stackjax.config import AIR_HEIGHT, BufferConfig
 from stackjax.env.goals import centre_box, has_lifted_goal
-from stackjax.env.reward import DELTA, compute_reward
+from stackjax.env.reward import DELTA, compute_reward, is_success
 from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import (
     ACTION_SIZE,
@@ -246,10 +246,12 @@ def add_distractor(
     active cubes gets one more in its first empty slot, at rest on the table at least
     DISTRACTOR_CLEARANCE in the plane from every active cube (before and after), every
     goal and the gripper (before and after). Its goal is where it rests (placed), or,
-    with probability `air_prob` where every active goal rests on the table, above
-    another such clear point by U(DELTA, AIR_HEIGHT) (unmet: pick-and-place with 2
-    cubes, seen while the other cube is placed first). Where fewer than the clear
-    points needed are among DISTRACTOR_CANDIDATES draws, the transition stays as it was."""
+    with probability `air_prob` where every active goal rests on the table and some
+    active cube is not yet at its goal, above another such clear point by
+    U(DELTA, AIR_HEIGHT) (unmet: pick-and-place with 2 cubes, seen while the other cube
+    is placed first; never after, where the real episode would go on to lift it). Where
+    fewer than the clear points needed are among DISTRACTOR_CANDIDATES draws, the
+    transition stays as it was."""
     key_use, key_xy = jax.random.split(key)
     batch, k = obs.mask.shape
     rows = jnp.arange(batch)
@@ -272,7 +274,7 @@ def add_distractor(
         # An air goal stands over the last clear point, which is another one where two are clear.
         last = DISTRACTOR_CANDIDATES - 1 - jnp.argmax(clear[:, ::-1], axis=-1)  # [B]
         air = jax.random.bernoulli(key_air, air_prob, (batch,)) & ~has_lifted_goal(obs.goal, obs.mask)
-        air &= last != first
+        air &= ~is_success(obs.block_pos, obs.goal, obs.mask) & (last != first)
         lift = jax.random.uniform(key_lift, (batch,), minval=DELTA, maxval=AIR_HEIGHT)  # [B]
         air_goal = jnp.concatenate([xy[rows, last], (BLOCK_HALF + lift)[:, None]], axis=-1)  # [B, 3]
         goal = jnp.where(air[:, None], air_goal, pos)

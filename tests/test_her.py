@@ -512,9 +512,17 @@ def test_air_distractor_rests_on_the_table_under_an_unmet_goal_beside_table_goal
     np.testing.assert_array_equal(np.asarray(after)[air], np.minimum(np.asarray(before)[air], 0) - 1)
 
 
-def test_air_distractor_only_beside_table_goals_and_at_its_rate(monkeypatch):
+def test_air_distractor_only_beside_unmet_table_goals_and_at_its_rate(monkeypatch):
     lifted, lifted_next = one_cube_transitions()  # cube 0's goal 0.1 m up: the distractor's stays placed
     new, _ = add_distractor(jax.random.key(6), lifted, lifted_next, 1.0, num_cubes=2, air_prob=1.0)
+    np.testing.assert_allclose(new.goal[:, 1], new.blocks[:, 1, :3])
+    # Cube 0 already at its table goal: the real episode would go on to lift the next
+    # cube, so the distractor's goal stays where it rests.
+    obs, next_obs = one_cube_transitions(goal_z=BLOCK_HALF)
+    placed = obs.replace(blocks=obs.blocks.at[:, 0, :3].set(obs.goal[:, 0]))
+    assert float(compute_reward(placed.block_pos, placed.gripper_pos, placed.goal, placed.mask).min()) >= 0
+    new, _ = add_distractor(jax.random.key(6), placed, next_obs, 1.0, num_cubes=2, air_prob=1.0)
+    assert np.asarray(new.mask[:, 1]).mean() > 0.8
     np.testing.assert_allclose(new.goal[:, 1], new.blocks[:, 1, :3])
     monkeypatch.setattr(her, "DISTRACTOR_CLEARANCE", 0.0)  # every draw is clear: the rates alone decide
     obs, next_obs = one_cube_transitions(batch=4000, goal_z=BLOCK_HALF)
