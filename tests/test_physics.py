@@ -52,8 +52,13 @@ def test_resting_six_tower_drifts_under_5mm_and_sinks_under_2mm_in_10s(env6):
     assert figures["passes"]
 
 
-def test_random_actions_at_six_blocks_stay_finite_for_1000_steps(env6, env6_rollout):
-    batch, steps = 2, 1000
+# Warp's kernels run on a CPU about 8x slower than the jax implementation (245 s for
+# 1000 steps in CI's suite); the GPU benchmarks run it for longer.
+RANDOM_ACTION_STEPS = {"jax": 1000, "warp": 200}
+
+
+def test_random_actions_at_six_blocks_stay_finite(impl, env6, env6_rollout):
+    batch, steps = 2, RANDOM_ACTION_STEPS[impl]
     state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(1), batch))
     actions = jax.random.uniform(jax.random.key(2), (steps, batch, ACTION_SIZE), minval=-1, maxval=1)
     _, (block_pos, gripper_pos, finite) = env6_rollout(state, actions)
