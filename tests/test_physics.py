@@ -52,8 +52,8 @@ def test_resting_six_tower_drifts_under_5mm_and_sinks_under_2mm_in_10s(env6):
     assert figures["passes"]
 
 
-# Warp's kernels run on a CPU about 8x slower than the jax implementation (245 s for
-# 1000 steps in CI's suite); the GPU benchmarks run it for longer.
+# Warp's kernels run on a CPU several times slower than the jax implementation: 1000
+# steps took 245 s of the 2-core suite's 20 minutes (jax: 33 s).
 RANDOM_ACTION_STEPS = {"jax": 1000, "warp": 200}
 
 
