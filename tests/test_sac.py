@@ -140,7 +140,8 @@ def test_one_backward_pass_gives_each_loss_its_own_gradient():
     data = batch(jax.random.key(1))
     noise_next, noise_now = jax.random.normal(jax.random.key(3), (2, B, 4))
     trainable = losses.Trainable(state.actor_params, state.critic_params, state.log_alpha)
-    grads, _ = jax.grad(losses.sac_loss, has_aux=True)(
+    # jitted: eager differentiation of the ReNN takes a minute on a CPU, compiled a few seconds
+    combined = lambda trainable: losses.sac_loss(
         trainable,
         state.target_critic_params,
         sac.networks,
@@ -153,7 +154,8 @@ def test_one_backward_pass_gives_each_loss_its_own_gradient():
         noise_next,
         noise_now,
     )
-    critic, actor, alpha = reference_grads(sac, state, data, noise_next, noise_now)
+    grads, _ = jax.jit(jax.grad(combined, has_aux=True))(trainable)
+    critic, actor, alpha = jax.jit(lambda: reference_grads(sac, state, data, noise_next, noise_now))()
     close = lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-4, atol=1e-6)
     jax.tree.map(close, grads.critic_params, critic)
     jax.tree.map(close, grads.actor_params, actor)
