@@ -3,7 +3,8 @@ per checkpoint, the ReNN's attention in mind (Li et al., ICRA 2020,
 https://arxiv.org/abs/1912.11032; `experiments/results/LOG.md`, 2026-12-16):
 
 - free starts: success (split by table and lifted goals) and the share of episodes
-  ending with cube 0 / cube 1 at its goal;
+  ending with cube 0 / cube 1 at its goal; and of the failures with both goals on the
+  table, which cube was left, where it ended and whether a placed cube was knocked off;
 - free starts with cube 1 masked out of the observation, still on the table: cube 0
   placed, split by its goal, and for goals more than DELTA up whether it rose and by
   how much it missed. A policy that places cube 0 only with cube 1 hidden has an
@@ -135,6 +136,47 @@ def high_goal_order(result: dict) -> dict:
     return summary
 
 
+def table_goal_failures(result: dict) -> dict:
+    """Of the failed episodes whose two goals both rest on the table: the share ending
+    with one cube at its goal (else none), the share in which a cube at its goal at some
+    step ended away from it (knocked or carried off), and the median step at which the
+    first cube reached its goal where one did. Of the cubes left away from their goals:
+    the share never moved more than DELTA from their start, the share ending more than
+    DELTA above the table (held, or on the other cube), and the median miss in the plane
+    (m). Of the failures with one cube placed, the share in which the cube left started
+    the farther from the gripper, and the share in which it started the farther from its
+    goal. Empty where no such episode failed."""
+    failed = ~np.asarray(result["lifted_goal"]) & ~np.asarray(result["success"])  # [E]
+    if not failed.any():
+        return {}
+    goals = np.asarray(result["goals"])[failed, :2]  # [F, 2, 3]
+    cubes = np.asarray(result["block_pos"])[:, failed, :2]  # [T, F, 2, 3]
+    start = np.asarray(result["obs"].block_pos[0])[failed, :2]  # [F, 2, 3], before the first step
+    gripper = np.asarray(result["obs"].gripper_pos[0])[failed]  # [F, 3]
+    placed = np.linalg.norm(cubes - goals, axis=-1) < DELTA  # [T, F, 2]
+    at_end = placed[-1]  # [F, 2]
+    one_placed = at_end.sum(-1) == 1  # [F]
+    left = ~at_end  # [F, 2]
+    moved = np.linalg.norm(cubes - start, axis=-1).max(0) > DELTA  # [F, 2]
+    summary = {
+        "failures": int(failed.sum()),
+        "one_placed_share": float(one_placed.mean()),
+        "knocked_off_share": float((placed.any(0) & ~at_end).any(-1).mean()),
+        "left_never_moved_share": float(np.mean(~moved[left])),
+        "left_high_share": float(np.mean(cubes[-1][left][:, 2] > BLOCK_HALF + DELTA)),
+        "left_miss_xy": float(np.median(np.linalg.norm((cubes[-1] - goals)[left][:, :2], axis=-1))),
+    }
+    if placed.any((0, 2)).any():
+        summary["first_placed_step"] = float(np.median(first_step(placed.any(-1))[placed.any((0, 2))]))
+    if one_placed.any():
+        farther_from_gripper = np.linalg.norm(start - gripper[:, None], axis=-1).argmax(-1)  # [F]
+        farther_from_goal = np.linalg.norm(start - goals, axis=-1).argmax(-1)  # [F]
+        left_cube = at_end.argmin(-1)  # [F], meaningful where one is placed
+        summary["left_farther_from_gripper_share"] = float(np.mean((left_cube == farther_from_gripper)[one_placed]))
+        summary["left_farther_from_goal_share"] = float(np.mean((left_cube == farther_from_goal)[one_placed]))
+    return summary
+
+
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:
     sac, agent, trained = load_policy(checkpoint, 2)
     env = policy_env(sac, trained, "pick_and_place", 2, args.episodes, args.impl)
@@ -150,6 +192,7 @@ def probe(checkpoint: pathlib.Path, args: Args) -> dict:
         "episodes": args.episodes,
         "free": {**summarize(free), "cube0_placed": float(cube0), "cube1_placed": float(cube1)},
         "free_high_goal_order": high_goal_order(free),
+        "free_table_goal_failures": table_goal_failures(free),
         "cube1_hidden": cube0_placed_summary(hidden),
         # cubes at their goals after the first step: 1 if the placed start took
         "placed_starts": {**summarize(from_placed), "placed_after_first_step": float(from_placed["placed"][0].mean())},

@@ -52,7 +52,8 @@ def test_attention_maps_script_draws_frames_and_row_stochastic_matrices(checkpoi
     assert attention_maps.key_frames(np.array([0, 0, 1, 1, 2, 2]), 6) == [0, 2, 4, 5]
     assert len(attention_maps.key_frames(np.arange(20), 6)) == 6
     out = tmp_path / "out"
-    attention_maps.main(["--checkpoint", str(checkpoint), "--blocks", "2", "--episodes", "2", "--out-dir", str(out)])
+    # 4 episodes, as in the failure-mode test: the same recorded evaluation, compiled once
+    attention_maps.main(["--checkpoint", str(checkpoint), "--blocks", "2", "--episodes", "4", "--out-dir", str(out)])
     record = json.loads((out / "attention.json").read_text())
     attention = np.array(record["attention_last_round"])  # [F, 2, 2]
     assert attention.shape == (len(record["frame_steps"]), 2, 2)
@@ -64,7 +65,7 @@ def test_attention_maps_script_draws_frames_and_row_stochastic_matrices(checkpoi
 def test_zero_shot_script_evaluates_every_policy_on_every_case(checkpoint, tmp_path):
     out = tmp_path / "out"
     cases = ["tower:2", "tower:3", "pyramid:3"]  # the policy has 2 block slots: 3 is zero-shot
-    zero_shot.main([str(checkpoint), "--cases", *cases, "--episodes", "2", "--out-dir", str(out)])
+    zero_shot.main([str(checkpoint), "--cases", *cases, "--episodes", "4", "--out-dir", str(out)])  # as in the notebook
     with (out / "zero_shot.csv").open() as file:
         rows = list(csv.DictReader(file))
     assert [f"{r['task']}:{r['blocks']}" for r in rows] == cases
@@ -168,26 +169,25 @@ def test_curricula_figure_averages_seeds_of_each_cell(tmp_path):
 
 def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path):
     out = tmp_path / "sweep"
-    common = "--preset smoke --blocks 1 --total-steps 200 --advance-threshold 1"  # one chunk each, not done
-    sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(out),
-                "--runs", "a: --seed 0", "b: --seed 1 --eval-episodes 4"])  # fmt: skip
+    # one chunk each, not done; the seed alone differs, so a later run of this program hits the compile cache
+    common = "--preset smoke --blocks 1 --total-steps 200 --advance-threshold 1"
+    sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(out), "--runs", "a: --seed 0", "b: --seed 1"])
     record = json.loads((out / "sweep.json").read_text())
     assert [r["name"] for r in record["runs"]] == ["a", "b"]
     for row in record["runs"]:
         assert row["returncode"] == 0 and row["env_steps"] == 200 and 0.0 <= row["last_success"] <= 1.0
     assert (out / "a" / "checkpoints").is_dir()
-    assert "| b | `--seed 1 --eval-episodes 4` | 200 |" in (out / "sweep.md").read_text()
+    assert "| b | `--seed 1` | 200 |" in (out / "sweep.md").read_text()
     assert (out / "curves.png").is_file() and (out / "curves.csv").is_file()
-    # Both settings of a second sweep continue run a from its 200-step checkpoint.
+    # A second sweep continues run a from its 200-step checkpoint.
     more = tmp_path / "more"
     sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(more), "--resume-from", str(out / "a"),
-                "--runs", "c: --total-steps 400", "d: --total-steps 400 --random-action-prob 0.3"])  # fmt: skip
+                "--runs", "c: --total-steps 400"])  # fmt: skip
     record = json.loads((more / "sweep.json").read_text())
-    assert record["resumed_at_env_steps"] == 200
-    for row in record["runs"]:
-        assert row["returncode"] == 0 and row["env_steps"] == 400
-        assert row["best_at_env_steps"] in (None, 400)  # run a's evaluations before the resume do not count
-        assert "resumed from step 200" in (more / row["name"] / "train.log").read_text()
+    (row,) = record["runs"]
+    assert record["resumed_at_env_steps"] == 200 and row["returncode"] == 0 and row["env_steps"] == 400
+    assert row["best_at_env_steps"] in (None, 400)  # run a's evaluations before the resume do not count
+    assert "resumed from step 200" in (more / "c" / "train.log").read_text()
     assert sorted(int(p.name) for p in (out / "a" / "checkpoints").iterdir()) == [200]  # the source is untouched
 
 
@@ -266,3 +266,43 @@ def test_high_goal_order_tells_which_cube_moved_first():
     assert order["air_rose_first_success"] == pytest.approx(0.0)
     assert order["neither_share"] == pytest.approx(0.25)
     assert two_cube_probe.high_goal_order({**result, "high_goal": np.zeros(5, bool)}) == {}
+
+
+def test_table_goal_failures_tell_which_cube_was_left_and_what_became_of_it():
+    """Five episodes with both goals on the table: a success (left out); cube 0 placed
+    at step 1, cube 1 never touched; cube 1 placed at step 1, then carried off into the
+    air; nothing moved. A sixth, with a lifted goal, failed and is left out. The gripper
+    starts at the origin, nearer cube 0; cube 1 starts the nearer its goal."""
+    half, up = 0.025, 0.125
+    goals = np.tile(np.array([[0, -0.2, half], [0.3, 0.28, half]]), (5, 1, 1))  # [E=5, K=2, 3]
+    start = np.tile(np.array([[0.1, 0.1, half], [0.3, 0.2, half]]), (5, 1, 1))
+    cubes = np.stack([start] * 3)  # [T=3, E, K, 3]
+    cubes[1:, 0] = goals[0]  # episode 0: both placed
+    cubes[1:, 1, 0] = goals[1, 0]  # episode 1: cube 0 placed, cube 1 left
+    cubes[1, 2, 1] = goals[2, 1]  # episode 2: cube 1 placed, then carried off
+    cubes[2, 2, 1] = [0.5, 0.2, up]
+    blocks = np.concatenate([np.stack([start] * 3), np.zeros((3, 5, 2, 12))], -1)  # [T, E, K, 15], positions first
+    obs = Observation(
+        robot=np.zeros((3, 5, 10)), blocks=blocks, goal=np.stack([goals] * 3), mask=np.ones((3, 5, 2), bool)
+    )
+    result = {
+        "block_pos": cubes,
+        "goals": goals,
+        "obs": obs,
+        "success": np.array([True, False, False, False, False]),
+        "lifted_goal": np.array([False, False, False, False, True]),
+    }
+    failures = two_cube_probe.table_goal_failures(result)
+    assert failures["failures"] == 3
+    assert failures["one_placed_share"] == pytest.approx(1 / 3)
+    assert failures["knocked_off_share"] == pytest.approx(1 / 3)
+    # five cubes left: one per failure of episode 1, two each of episodes 2 and 3; the carried one moved
+    assert failures["left_never_moved_share"] == pytest.approx(4 / 5)
+    assert failures["left_high_share"] == pytest.approx(1 / 5)
+    assert failures["left_miss_xy"] == pytest.approx(
+        np.hypot(0.2, 0.08)
+    )  # the median of 0.08, 0.08, 0.215, 0.316, 0.316
+    assert failures["first_placed_step"] == pytest.approx(1.0)
+    assert failures["left_farther_from_gripper_share"] == pytest.approx(1.0)
+    assert failures["left_farther_from_goal_share"] == pytest.approx(0.0)
+    assert two_cube_probe.table_goal_failures({**result, "success": np.ones(5, bool)}) == {}

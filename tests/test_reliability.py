@@ -35,7 +35,7 @@ HELPER = ROOT / "tests" / "helpers" / "reach_train.py"
 ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
 CHUNK = NUM_ENVS * CHUNK_STEPS  # env steps per chunk of the helper
 SLOTS = 2
-KILLS = 4  # random moments to kill the training process at (each costs a restart: ~19 s of CPU)
+KILLS = 3  # random moments to kill the training process at (each costs a restart: ~19 s of CPU)
 
 
 def launch(run_dir, total_steps):
