@@ -5,6 +5,8 @@ https://arxiv.org/abs/1912.11032; `experiments/results/LOG.md`, 2026-12-16):
 - free starts: success (split by table and lifted goals) and the share of episodes
   ending with cube 0 / cube 1 at its goal; and of the failures with both goals on the
   table, which cube was left, where it ended and whether a placed cube was knocked off;
+  the failure modes (`stackjax.failures`) split by table and lifted goals; and of the
+  cubes that leave the table, how fast and how far from the gripper they cross its edge;
 - free starts with cube 1 masked out of the observation, still on the table: cube 0
   placed, split by its goal, and for goals more than DELTA up whether it rose and by
   how much it missed. A policy that places cube 0 only with cube 1 hidden has an
@@ -41,6 +43,7 @@ from stackjax.env.reward import DELTA, blocks_placed
 from stackjax.env.scene import BLOCK_HALF
 from stackjax.env.stack import Observation, StackEnv
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize
+from stackjax.failures import failure_modes, off_table
 from stackjax.provenance import stamp
 
 
@@ -177,6 +180,52 @@ def table_goal_failures(result: dict) -> dict:
     return summary
 
 
+def failure_modes_by_goal(result: dict) -> dict:
+    """The failure-mode counts (`stackjax.failures`, with "success") of a recorded
+    evaluation's episodes whose goals all rest on the table, and of those with a goal
+    above it. A cube off the table lies past the gripper's reach (the servos stop at
+    the drawn table's edge): that episode cannot succeed any more."""
+    lifted = np.asarray(result["lifted_goal"])  # [E]
+    split = {}
+    for name, episodes in (("table_goals", ~lifted), ("lifted_goals", lifted)):
+        if episodes.any():
+            subset = {key: np.asarray(result[key])[:, episodes] for key in ("block_pos", "placed")}
+            subset |= {key: np.asarray(result[key])[episodes] for key in ("masks", "success")}
+            split[name] = failure_modes(subset)
+    return split
+
+
+def off_table_crossings(result: dict, dt: float) -> dict:
+    """Of the episodes of a recorded evaluation in which a cube leaves the table
+    (`stackjax.failures.off_table`, out of the gripper's reach): their share and success
+    rate, and over the step at whose end the first such cube is past the edge, the
+    medians of its speed in the plane (m/s) and of its distance from the gripper at the
+    step's start (m), and the share of those cubes still more than 1 cm up. A cube
+    carried out starts that step in the gripper; one batted away is fast and far from
+    it. Empty where no cube leaves the table; `dt` is the control step (s)."""
+    before = np.asarray(result["obs"].block_pos)  # [T, E, K, 3], before each step
+    after = np.asarray(result["block_pos"])  # [T, E, K, 3], after each step
+    gripper = np.asarray(result["obs"].gripper_pos)  # [T, E, 3], before each step
+    masks = np.asarray(result["masks"])  # [E, K]
+    crossings = []  # (episode, step, cube)
+    for episode, mask in enumerate(masks):
+        off = off_table(after[:, episode, :, None], mask[:, None])  # [T, K]: each cube its own set of one
+        if off.any():
+            step = int(off.any(-1).argmax())
+            crossings.append((episode, step, int(off[step].argmax())))
+    if not crossings:
+        return {}
+    episode, step, cube = (np.array(column) for column in zip(*crossings, strict=True))
+    start, end = before[step, episode, cube], after[step, episode, cube]  # [C, 3]
+    return {
+        "off_table_share": len(crossings) / len(masks),
+        "off_table_success": float(np.mean(np.asarray(result["success"])[episode])),
+        "crossing_speed": float(np.median(np.linalg.norm(end[:, :2] - start[:, :2], axis=-1) / dt)),
+        "crossing_gripper_distance": float(np.median(np.linalg.norm(start - gripper[step, episode], axis=-1))),
+        "crossing_in_air_share": float(np.mean(end[:, 2] > BLOCK_HALF + 0.01)),
+    }
+
+
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:
     sac, agent, trained = load_policy(checkpoint, 2)
     env = policy_env(sac, trained, "pick_and_place", 2, args.episodes, args.impl)
@@ -193,6 +242,8 @@ def probe(checkpoint: pathlib.Path, args: Args) -> dict:
         "free": {**summarize(free), "cube0_placed": float(cube0), "cube1_placed": float(cube1)},
         "free_high_goal_order": high_goal_order(free),
         "free_table_goal_failures": table_goal_failures(free),
+        "free_failure_modes": failure_modes_by_goal(free),
+        "free_off_table": off_table_crossings(free, env.dt),
         "cube1_hidden": cube0_placed_summary(hidden),
         # cubes at their goals after the first step: 1 if the placed start took
         "placed_starts": {**summarize(from_placed), "placed_after_first_step": float(from_placed["placed"][0].mean())},

@@ -306,3 +306,56 @@ def test_table_goal_failures_tell_which_cube_was_left_and_what_became_of_it():
     assert failures["left_farther_from_gripper_share"] == pytest.approx(1.0)
     assert failures["left_farther_from_goal_share"] == pytest.approx(0.0)
     assert two_cube_probe.table_goal_failures({**result, "success": np.ones(5, bool)}) == {}
+
+
+def test_failure_modes_by_goal_split_table_and_lifted_goals():
+    """Two episodes with table goals: a success, and one whose cube 1 is pushed past
+    the table's edge (x > 0.25 m). A third, with a lifted goal, where nothing moves."""
+    half = 0.025
+    start = np.tile(np.array([[0.0, 0.0, half], [0.1, 0.0, half]]), (3, 1, 1))  # [E=3, K=2, 3]
+    cubes = np.stack([start] * 4)  # [T=4, E, K, 3]
+    cubes[2:, 1, 1] = [0.3, 0.0, half]  # episode 1: cube 1 off the table from step 2
+    result = {
+        "block_pos": cubes,
+        "placed": np.array([[0, 0, 0], [1, 0, 0], [2, 1, 0], [2, 1, 0]]),  # [T, E]
+        "masks": np.ones((3, 2), bool),
+        "success": np.array([True, False, False]),
+        "lifted_goal": np.array([False, False, True]),
+    }
+    split = two_cube_probe.failure_modes_by_goal(result)
+    assert split["table_goals"]["success"] == 1 and split["table_goals"]["off_table_during_stacking"] == 1
+    assert sum(split["table_goals"].values()) == 2
+    assert split["lifted_goals"]["other"] == 1 and sum(split["lifted_goals"].values()) == 1
+    assert set(two_cube_probe.failure_modes_by_goal({**result, "lifted_goal": np.zeros(3, bool)})) == {"table_goals"}
+
+
+def test_off_table_crossings_tell_a_batted_cube_from_a_carried_one():
+    """Four episodes: cube 1 batted off (from rest 20 cm from the gripper to 0.3 m in
+    one 0.04 s step, on the table); cube 0 carried off in the gripper, 3 cm up (0.2 m
+    to 0.26 m); nothing leaves the table, twice (one of them a success)."""
+    half = 0.025
+    start = np.tile(np.array([[0.0, 0.0, half], [0.1, 0.0, half]]), (4, 1, 1))  # [E=4, K=2, 3]
+    before = np.stack([start] * 3)  # [T=3, E, K, 3]
+    before[1:, 1, 0] = [0.2, 0.0, half + 0.03]  # episode 1: cube 0 up in the gripper by step 1
+    after = before.copy()
+    after[0, 1, 0] = [0.2, 0.0, half + 0.03]
+    after[1, 0, 1] = [0.3, 0.0, half]  # episode 0: past the 0.25 m edge after step 1
+    after[2, 1, 0] = [0.26, 0.0, half + 0.03]  # episode 1: carried past it in step 2
+    gripper = np.zeros((3, 4, 3))
+    gripper[:, 0] = [-0.1, 0.0, half]  # 20 cm from cube 1
+    gripper[2, 1] = before[2, 1, 0]
+    blocks = np.concatenate([before, np.zeros((3, 4, 2, 12))], -1)
+    robot = np.concatenate([gripper, np.zeros((3, 4, 7))], -1)
+    result = {
+        "obs": Observation(robot=robot, blocks=blocks, goal=np.zeros((3, 4, 2, 3)), mask=np.ones((3, 4, 2), bool)),
+        "block_pos": after,
+        "masks": np.ones((4, 2), bool),
+        "success": np.array([False, False, False, True]),
+    }
+    crossings = two_cube_probe.off_table_crossings(result, dt=0.04)
+    assert crossings["off_table_share"] == pytest.approx(0.5) and crossings["off_table_success"] == 0.0
+    assert crossings["crossing_speed"] == pytest.approx((0.2 / 0.04 + 0.06 / 0.04) / 2)  # 5 and 1.5 m/s
+    assert crossings["crossing_gripper_distance"] == pytest.approx(0.1)  # 0.2 and 0
+    assert crossings["crossing_in_air_share"] == pytest.approx(0.5)
+    masks_nothing_off = {**result, "block_pos": before}
+    assert two_cube_probe.off_table_crossings(masks_nothing_off, dt=0.04) == {}
