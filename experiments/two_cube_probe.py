@@ -156,7 +156,9 @@ def table_goal_failures(result: dict) -> dict:
     cubes = np.asarray(result["block_pos"])[:, failed, :2]  # [T, F, 2, 3]
     start = np.asarray(result["obs"].block_pos[0])[failed, :2]  # [F, 2, 3], before the first step
     gripper = np.asarray(result["obs"].gripper_pos[0])[failed]  # [F, 3]
-    placed = np.linalg.norm(cubes - goals, axis=-1) < DELTA  # [T, F, 2]
+    placed = np.asarray(
+        blocks_placed(cubes, goals, np.asarray(result["masks"])[failed, :2])
+    )  # [T, F, 2], the env's rule
     at_end = placed[-1]  # [F, 2]
     one_placed = at_end.sum(-1) == 1  # [F]
     left = ~at_end  # [F, 2]

@@ -52,7 +52,7 @@ def test_attention_maps_script_draws_frames_and_row_stochastic_matrices(checkpoi
     assert attention_maps.key_frames(np.array([0, 0, 1, 1, 2, 2]), 6) == [0, 2, 4, 5]
     assert len(attention_maps.key_frames(np.arange(20), 6)) == 6
     out = tmp_path / "out"
-    # 4 episodes, as in the failure-mode test: the same recorded evaluation, compiled once
+    # 4 episodes, as in the failure-mode test: the same recorded evaluation, which the compile cache serves
     attention_maps.main(["--checkpoint", str(checkpoint), "--blocks", "2", "--episodes", "4", "--out-dir", str(out)])
     record = json.loads((out / "attention.json").read_text())
     attention = np.array(record["attention_last_round"])  # [F, 2, 2]
@@ -289,6 +289,7 @@ def test_table_goal_failures_tell_which_cube_was_left_and_what_became_of_it():
         "block_pos": cubes,
         "goals": goals,
         "obs": obs,
+        "masks": np.ones((5, 2), bool),
         "success": np.array([True, False, False, False, False]),
         "lifted_goal": np.array([False, False, False, False, True]),
     }

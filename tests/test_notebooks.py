@@ -42,7 +42,7 @@ def test_quickstart_trains_plots_evaluates_and_shows_a_video(tmp_path):
 
 def test_analysis_runs_zero_shot_attention_and_failure_modes(tmp_path):
     train_lib.train(tiny_config(tmp_path / "policy", NUM_ENVS * CHUNK_STEPS), make_env=reach_envs)
-    # the evaluations of test_experiments' zero-shot and failure-mode tests: compiled once
+    # the evaluations of test_experiments' zero-shot and failure-mode tests, which the compile cache serves
     overrides = 'CHECKPOINT = "policy"\nBLOCKS = 2\nCASES = ["tower:2", "tower:3"]\nEPISODES = 4'
     book = execute("analysis.ipynb", overrides, tmp_path)
     text = outputs(book)
