@@ -128,6 +128,17 @@ def measure_cpu(env: StackEnv, num_envs: int, steps: int, seed: int, threads: in
     return num_envs * steps / (time.perf_counter() - start)
 
 
+def compiled_physics(model: mujoco.MjModel) -> dict:
+    """What the compiled model carries of the physics flags, read back from it."""
+    block = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "block0")
+    return {
+        "timestep": float(model.opt.timestep),
+        "solver_iterations": int(model.opt.iterations),
+        "block_contact_timeconst": float(model.geom_solref[block, 0]),
+        "block_friction": float(model.geom_friction[block, 0]),
+    }
+
+
 def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
     threads = os.cpu_count() or 1
@@ -150,6 +161,7 @@ def main(argv: list[str] | None = None) -> None:
                         "env_steps_per_s": round(rate, 1),
                         "compile_s": round(compile_s, 2),
                         "pool_use": pool_use,
+                        "compiled_physics": compiled_physics(env.mj_model),
                         **common,
                     }
                 )
@@ -166,6 +178,7 @@ def main(argv: list[str] | None = None) -> None:
                     "num_envs": args.cpu_envs,
                     "env_steps_per_s": round(rate, 1),
                     "compile_s": 0.0,
+                    "compiled_physics": compiled_physics(env.mj_model),
                     **common,
                 }
             )

@@ -46,6 +46,8 @@ from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize
 from stackjax.failures import failure_modes, off_table
 from stackjax.provenance import stamp
 
+LAUNCH_SPEED = 0.3  # m/s in the plane: a cube faster than this over a step is on its way
+
 
 @dataclasses.dataclass(frozen=True)
 class Args:
@@ -119,11 +121,12 @@ def high_goal_order(result: dict) -> dict:
         return {}
     goals = np.asarray(result["goals"])[high]  # [H, K, 3]
     cubes = np.asarray(result["block_pos"])[:, high]  # [T, H, K, 3]
+    masks = np.asarray(result["masks"])[high]  # [H, K]
     success = np.asarray(result["success"])[high]  # [H]
     episode = np.arange(len(goals))
     air = goals[..., 2].argmax(-1)  # [H] the cube lifted into the air
     table = 1 - air  # pick-and-place with 2 cubes: the other goal rests on the table
-    placed = np.linalg.norm(cubes[:, episode, table] - goals[episode, table], axis=-1) < DELTA  # [T, H]
+    placed = np.asarray(blocks_placed(cubes, goals, masks))[:, episode, table]  # [T, H]
     rose = cubes[:, episode, air, 2] > BLOCK_HALF + DELTA  # [T, H]
     placed_at, rose_at = first_step(placed), first_step(rose)
     orders = {
@@ -204,7 +207,11 @@ def off_table_crossings(result: dict, dt: float) -> dict:
     medians of its speed in the plane (m/s) and of its distance from the gripper at the
     step's start (m), and the share of those cubes still more than 1 cm up. A cube
     carried out starts that step in the gripper; one batted away is fast and far from
-    it. Empty where no cube leaves the table; `dt` is the control step (s)."""
+    it. Its launch is the first of the steps up to the crossing over all of which it
+    moves faster than LAUNCH_SPEED: the medians of their number, of the gripper's height
+    and planar speed at the launch's start, of the cube's fastest step, and the share
+    of cubes whose way from the launch to the crossing points within 45 degrees of their
+    goal. Empty where no cube leaves the table; `dt` is the control step (s)."""
     before = np.asarray(result["obs"].block_pos)  # [T, E, K, 3], before each step
     after = np.asarray(result["block_pos"])  # [T, E, K, 3], after each step
     gripper = np.asarray(result["obs"].gripper_pos)  # [T, E, 3], before each step
@@ -219,12 +226,30 @@ def off_table_crossings(result: dict, dt: float) -> dict:
         return {}
     episode, step, cube = (np.array(column) for column in zip(*crossings, strict=True))
     start, end = before[step, episode, cube], after[step, episode, cube]  # [C, 3]
+    moved = after[:, episode, cube, :2] - before[:, episode, cube, :2]  # [T, C, 2]
+    fast = np.linalg.norm(moved, axis=-1) / dt > LAUNCH_SPEED  # [T, C]
+    launch = step.copy()  # [C] walk back over the fast steps before each crossing
+    for c in range(len(step)):
+        while launch[c] > 0 and fast[launch[c] - 1, c]:
+            launch[c] -= 1
+    steps = np.arange(len(fast))[:, None]
+    on_the_way = (steps >= launch) & (steps <= step)  # [T, C]
+    peak = np.max(np.where(on_the_way, np.linalg.norm(moved, axis=-1), 0.0), axis=0) / dt  # [C]
+    way = end[:, :2] - before[launch, episode, cube, :2]  # [C, 2]
+    to_goal = np.asarray(result["goals"])[episode, cube, :2] - before[launch, episode, cube, :2]  # [C, 2]
+    cosine = np.sum(way * to_goal, -1) / (np.linalg.norm(way, axis=-1) * np.linalg.norm(to_goal, axis=-1) + 1e-9)
+    launch_robot = np.asarray(result["obs"].robot)[launch, episode]  # [C, 10]
     return {
         "off_table_share": len(crossings) / len(masks),
         "off_table_success": float(np.mean(np.asarray(result["success"])[episode])),
         "crossing_speed": float(np.median(np.linalg.norm(end[:, :2] - start[:, :2], axis=-1) / dt)),
         "crossing_gripper_distance": float(np.median(np.linalg.norm(start - gripper[step, episode], axis=-1))),
         "crossing_in_air_share": float(np.mean(end[:, 2] > BLOCK_HALF + 0.01)),
+        "launch_steps": float(np.median(step - launch + 1)),
+        "launch_gripper_height": float(np.median(launch_robot[:, 2])),
+        "launch_gripper_speed": float(np.median(np.linalg.norm(launch_robot[:, 5:7], axis=-1) / dt)),
+        "launch_peak_speed": float(np.median(peak)),
+        "launch_toward_goal_share": float(np.mean(cosine > np.cos(np.pi / 4))),
     }
 
 

@@ -256,6 +256,12 @@ class BufferConfig:
     """Relabel a transition only if some block moves (1 cm or more) between its step and
     the future step whose positions become the goal: goals from a still scene are met
     from the start and reward only keeping the gripper away (SPEC section 9's pitfall)."""
+    relabel_on_table_only: bool = False
+    """Relabel a transition only if every active cube of its future step lies over the
+    table top: a cube knocked off the table (out of the gripper's reach) never becomes a
+    goal that the knock meets, and its episode keeps the desired goal the knock lost.
+    Knocked-off cubes are the largest failure of stage 2 (experiments/results/LOG.md,
+    2026-12-17, fifteenth session)."""
     distractor_prob: float = 0.0
     """Fraction of sampled transitions, of episodes with fewer active cubes than the
     stage's scene, that get a hindsight distractor: one more cube at rest at its own

@@ -4,6 +4,7 @@ offscreen video of one episode.
 
   python -m stackjax.evaluate --checkpoint checkpoints/tower6 --task tower --blocks 6 --episodes 100 --json
   python -m stackjax.evaluate --run-dir runs/x --task pyramid --blocks 6 --video pyramid.mp4
+  python -m stackjax.evaluate --run-dir runs/x --video off.mp4 --video-of off_table_during_stacking
 
 The ReNN's weights do not depend on the number of block slots, so a policy trained on
 N blocks reads any other number; an MLP reads at most the slots it was trained with.
@@ -31,9 +32,11 @@ from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, Phy
 from stackjax.env.goals import has_lifted_goal
 from stackjax.env.reward import DELTA
 from stackjax.env.stack import StackEnv, count_placed
+from stackjax.failures import MODES, episode_modes
 from stackjax.provenance import device_name, utc_now, versions
 
 VIDEO_FPS = 25  # one frame per 0.04 s control step: real time
+VIDEO_OF = ("first", "failed", *MODES)  # which episode --video shows
 
 
 def make_evaluator(
@@ -169,6 +172,15 @@ def render_frames(
     return frames
 
 
+def choose_episode(modes: list[str], which: str) -> int | None:
+    """The first episode whose outcome (`episode_modes`) fits `which` of VIDEO_OF:
+    "first" any, "failed" any but "success", else that failure mode; None if none does."""
+    for episode, mode in enumerate(modes):
+        if which == "first" or mode == which or (which == "failed" and mode != "success"):
+            return episode
+    return None
+
+
 def render_video(env: StackEnv, result: dict, path: pathlib.Path, episode: int = 0) -> int:
     """Write one episode of a recorded evaluation to an mp4 at real time; returns the
     number of frames."""
@@ -245,6 +257,10 @@ class EvalArgs:
     """Print one JSON object instead of a sentence."""
     video: pathlib.Path | None = None
     """Also render one episode offscreen to this mp4 file."""
+    video_of: str = "first"
+    """Which episode --video shows: first, failed (the first failed one) or the first of
+    a failure mode of stackjax.failures (off_table_after_stacking,
+    off_table_during_stacking, no_time_after_topple, oscillation_without_progress, other)."""
     impl: Impl = "jax"
     """MJX implementation: jax or warp."""
 
@@ -257,6 +273,9 @@ def _check(args: EvalArgs) -> None:
     require_positive(args, "episodes")
     if args.video is not None and args.video.suffix != ".mp4":
         raise ValueError(f"video must be an .mp4 file; got {args.video}")
+    require_one_of("video_of", args.video_of, VIDEO_OF)
+    if args.video_of != "first" and args.video is None:
+        raise ValueError("video_of: needs --video")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -288,8 +307,14 @@ def main(argv: list[str] | None = None) -> None:
         "versions": versions(),
     }
     if video:
-        record["video"] = str(args.video)
-        record["video_frames"] = render_video(env, output, args.video)
+        modes = episode_modes(output)
+        episode = choose_episode(modes, args.video_of)
+        if episode is None:
+            print(f"video: no episode of {args.episodes} is {args.video_of}; none written", file=sys.stderr)
+            record["video"] = None
+        else:
+            record |= {"video": str(args.video), "video_episode": episode, "video_outcome": modes[episode]}
+            record["video_frames"] = render_video(env, output, args.video, episode)
     if args.json:
         print(json.dumps(record))
     else:

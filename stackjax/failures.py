@@ -33,8 +33,7 @@ OSCILLATION_CHANGES = 4  # ups and downs of the placed count in the second half
 
 def off_table(block_pos: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """[T] whether any active block lies outside the table top's footprint."""
-    outside = (np.abs(block_pos[..., 0]) > scene.TABLE_HALF[0]) | (np.abs(block_pos[..., 1]) > scene.TABLE_HALF[1])
-    return np.any(outside & mask, axis=-1)
+    return np.any(scene.outside_table(block_pos) & mask, axis=-1)
 
 
 def classify(block_pos: np.ndarray, placed: np.ndarray, mask: np.ndarray) -> str:
@@ -56,14 +55,21 @@ def classify(block_pos: np.ndarray, placed: np.ndarray, mask: np.ndarray) -> str
     return "other"
 
 
+def episode_modes(result: dict) -> list[str]:
+    """The outcome of every episode [E] of an evaluator's output recorded with
+    `record=True`: "success" or its failure mode."""
+    block_pos = np.asarray(result["block_pos"])  # [T, E, K, 3]
+    placed = np.asarray(result["placed"])  # [T, E]
+    masks, success = np.asarray(result["masks"]), np.asarray(result["success"])
+    return [
+        "success" if success[e] else classify(block_pos[:, e], placed[:, e], masks[e]) for e in range(success.shape[0])
+    ]
+
+
 def failure_modes(result: dict) -> dict[str, int]:
     """Counts of every mode (and "success") over the episodes of an evaluator's output
     recorded with `record=True`."""
     counts = dict.fromkeys(("success", *MODES), 0)
-    block_pos = np.asarray(result["block_pos"])  # [T, E, K, 3]
-    placed = np.asarray(result["placed"])  # [T, E]
-    masks, success = np.asarray(result["masks"]), np.asarray(result["success"])
-    for e in range(success.shape[0]):
-        mode = "success" if success[e] else classify(block_pos[:, e], placed[:, e], masks[e])
+    for mode in episode_modes(result):
         counts[mode] += 1
     return counts

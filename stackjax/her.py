@@ -7,7 +7,7 @@ sampleable once its episode is truncated, and stops being sampleable the moment 
 starts overwriting it. `sample` draws transitions uniformly over all stored transitions
 and relabels a `her_ratio` fraction of goals with the "future" strategy: the achieved
 block positions at a uniformly drawn later step of the same episode (optionally only
-where some block moves by then).
+where some block moves by then, or only where every cube is still over the table).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from stackjax.cli import require_in_range
 from stackjax.config import AIR_HEIGHT, BufferConfig
 from stackjax.env.goals import centre_box, has_lifted_goal
 from stackjax.env.reward import DELTA, compute_reward, is_success
-from stackjax.env.scene import BLOCK_HALF
+from stackjax.env.scene import BLOCK_HALF, outside_table
 from stackjax.env.stack import (
     ACTION_SIZE,
     BLOCK_FEATURES,
@@ -208,6 +208,8 @@ def make_her_buffer(
             now = state.blocks[row, t, :, :GOAL_FEATURES]  # [B, K, 3]
             moved = jnp.linalg.norm(achieved - now, axis=-1) >= MOVED  # [B, K]
             relabel &= jnp.any(mask & moved, axis=-1)
+        if config.relabel_on_table_only:
+            relabel &= ~jnp.any(mask & outside_table(achieved), axis=-1)
         goal = jnp.where(relabel[:, None, None], achieved, state.goal[row])  # [B, K, 3]
         obs = Observation(robot=state.robot[row, t], blocks=state.blocks[row, t], goal=goal, mask=mask)
         next_obs = Observation(robot=state.robot[row, t + 1], blocks=state.blocks[row, t + 1], goal=goal, mask=mask)
@@ -297,12 +299,15 @@ def describe_batch(batch: Transition) -> dict[str, jax.Array]:
     `batch_lifted_goals` raise some cube more than half a cube above the table (into
     the air or onto another cube: a grasp), `batch_placed` are met at the next
     observation (reward >= 0), `batch_lifted_placed` both, the positive examples of a
-    lift. A policy that stops lifting stops producing the last."""
+    lift. A policy that stops lifting stops producing the last. `batch_off_table_goals`
+    put some active cube outside the table top (hindsight goals of a knocked-off cube)."""
     lifted = has_lifted_goal(batch.obs.goal, batch.obs.mask, min_lift=BLOCK_HALF)  # [B]
+    off_table = jnp.any(batch.obs.mask & outside_table(batch.obs.goal), axis=-1)  # [B]
     placed = batch.reward >= 0  # [B]
     share = lambda x: jnp.mean(x.astype(jnp.float32))
     return {
         "batch_lifted_goals": share(lifted),
         "batch_placed": share(placed),
         "batch_lifted_placed": share(lifted & placed),
+        "batch_off_table_goals": share(off_table),
     }

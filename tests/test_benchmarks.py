@@ -40,7 +40,8 @@ def test_env_throughput_writes_mjx_and_c_mujoco_rows(tmp_path):
     for row in rows:
         assert KEYS <= set(row)
         assert row["blocks"] == 1 and row["num_envs"] == 4 and row["env_steps_per_s"] > 0
-        assert row["physics"]["contact_timeconst"] == 0.01
+        assert row["physics"]["contact_timeconst"] == 0.01  # recorded ...
+        assert row["compiled_physics"]["block_contact_timeconst"] == pytest.approx(0.01)  # ... and applied
     assert rows[0]["threads"] is None and rows[1]["threads"] >= 1
     assert "| mjx-jax |" in done.stdout  # the table
 

@@ -17,7 +17,8 @@ import pytest
 
 from stackjax.agent.sac import SAC
 from stackjax.config import AgentConfig, PhysicsConfig
-from stackjax.evaluate import policy_env, summarize
+from stackjax.evaluate import choose_episode, policy_env, summarize
+from stackjax.failures import MODES
 from stackjax.logger import read_metrics
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -56,17 +57,28 @@ def test_evaluate_zero_shot_with_video(smoke_run, tmp_path):
     video = tmp_path / "tower2.mp4"
     done = run(
         "stackjax.evaluate", "--run-dir", str(run_dir), "--task", "tower", "--blocks", "2",
-        "--episodes", "3", "--json", "--video", str(video),
+        "--episodes", "3", "--json", "--video", str(video), "--video-of", "failed",
     )  # fmt: skip
     assert done.returncode == 0, done.stderr[-3000:]
     result = json.loads(done.stdout)
     assert {"task", "blocks", "episodes", "success_rate", "mean_blocks_placed"} <= set(result)
     assert result["blocks"] == 2 and result["trained_blocks"] == 1 and result["episodes"] == 3
     assert 0.0 <= result["success_rate"] <= 1.0 and 0.0 <= result["mean_blocks_placed"] <= 2.0
+    assert result["success_rate"] < 1 and result["video_outcome"] in MODES  # the first failed episode
+    assert result["video_episode"] in range(3)
     frames = np.stack([frame for frame in imageio.get_reader(video)])  # list() would ask its len: inf
     assert len(frames) == result["video_frames"] == 100  # one 2-block episode
     assert frames.std() > 10 and frames.mean() > 5  # not blank
     assert np.abs(frames[0].astype(int) - frames[-1].astype(int)).mean() > 0.5  # the gripper moved
+
+
+def test_choose_episode_picks_the_first_that_fits():
+    modes = ["success", "other", "off_table_during_stacking", "other"]
+    assert choose_episode(modes, "first") == 0
+    assert choose_episode(modes, "failed") == 1
+    assert choose_episode(modes, "off_table_during_stacking") == 2
+    assert choose_episode(modes, "no_time_after_topple") is None
+    assert choose_episode(["success"], "failed") is None
 
 
 def test_plot_draws_the_learning_curve(smoke_run, tmp_path):

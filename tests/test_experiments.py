@@ -256,6 +256,7 @@ def test_high_goal_order_tells_which_cube_moved_first():
     result = {
         "block_pos": cubes,
         "goals": goals,
+        "masks": np.ones((5, 2), bool),
         "success": np.array([True, False, False, False, True]),
         "high_goal": np.array([True, True, True, True, False]),
     }
@@ -331,32 +332,44 @@ def test_failure_modes_by_goal_split_table_and_lifted_goals():
 
 
 def test_off_table_crossings_tell_a_batted_cube_from_a_carried_one():
-    """Four episodes: cube 1 batted off (from rest 20 cm from the gripper to 0.3 m in
-    one 0.04 s step, on the table); cube 0 carried off in the gripper, 3 cm up (0.2 m
-    to 0.26 m); nothing leaves the table, twice (one of them a success)."""
+    """Four episodes: cube 1 batted off (from 20 cm in front of the gripper, 0.1 m, to
+    0.15 m and 0.3 m in two 0.04 s steps, on the table, towards its goal); cube 0 carried off in the gripper,
+    3 cm up (0.2 m to 0.26 m, away from its goal, after a fast step and a still one);
+    nothing leaves the table, twice (one of them a success)."""
     half = 0.025
     start = np.tile(np.array([[0.0, 0.0, half], [0.1, 0.0, half]]), (4, 1, 1))  # [E=4, K=2, 3]
     before = np.stack([start] * 3)  # [T=3, E, K, 3]
     before[1:, 1, 0] = [0.2, 0.0, half + 0.03]  # episode 1: cube 0 up in the gripper by step 1
     after = before.copy()
     after[0, 1, 0] = [0.2, 0.0, half + 0.03]
-    after[1, 0, 1] = [0.3, 0.0, half]  # episode 0: past the 0.25 m edge after step 1
+    after[0, 0, 1] = before[1, 0, 1] = [0.15, 0.0, half]  # episode 0: launched in step 0 ...
+    after[1, 0, 1] = [0.3, 0.0, half]  # ... and past the 0.25 m edge after step 1
     after[2, 1, 0] = [0.26, 0.0, half + 0.03]  # episode 1: carried past it in step 2
     gripper = np.zeros((3, 4, 3))
     gripper[:, 0] = [-0.1, 0.0, half]  # 20 cm from cube 1
     gripper[2, 1] = before[2, 1, 0]
     blocks = np.concatenate([before, np.zeros((3, 4, 2, 12))], -1)
     robot = np.concatenate([gripper, np.zeros((3, 4, 7))], -1)
+    robot[0, 0, 5:8] = [0.02, 0.0, 0.0]  # grip velocity x dt: 0.5 m/s at episode 0's launch
+    robot[2, 1, 5:8] = [0.03, 0.04, 0.0]  # 1.25 m/s at episode 1's
+    goals = np.zeros((4, 2, 3))
+    goals[0, 1] = [0.4, 0.0, half]  # ahead of the batted cube; the carried one's is behind it
     result = {
         "obs": Observation(robot=robot, blocks=blocks, goal=np.zeros((3, 4, 2, 3)), mask=np.ones((3, 4, 2), bool)),
         "block_pos": after,
+        "goals": goals,
         "masks": np.ones((4, 2), bool),
         "success": np.array([False, False, False, True]),
     }
     crossings = two_cube_probe.off_table_crossings(result, dt=0.04)
     assert crossings["off_table_share"] == pytest.approx(0.5) and crossings["off_table_success"] == 0.0
-    assert crossings["crossing_speed"] == pytest.approx((0.2 / 0.04 + 0.06 / 0.04) / 2)  # 5 and 1.5 m/s
-    assert crossings["crossing_gripper_distance"] == pytest.approx(0.1)  # 0.2 and 0
+    assert crossings["crossing_speed"] == pytest.approx((0.15 / 0.04 + 0.06 / 0.04) / 2)  # 3.75 and 1.5 m/s
+    assert crossings["crossing_gripper_distance"] == pytest.approx(0.125)  # 0.25 and 0
     assert crossings["crossing_in_air_share"] == pytest.approx(0.5)
+    assert crossings["launch_steps"] == 1.5  # 2 and 1: episode 1's fast step 0 is not in its launch
+    assert crossings["launch_gripper_height"] == pytest.approx((half + half + 0.03) / 2)
+    assert crossings["launch_gripper_speed"] == pytest.approx((0.5 + 1.25) / 2)
+    assert crossings["launch_peak_speed"] == pytest.approx((3.75 + 1.5) / 2)
+    assert crossings["launch_toward_goal_share"] == pytest.approx(0.5)
     masks_nothing_off = {**result, "block_pos": before}
     assert two_cube_probe.off_table_crossings(masks_nothing_off, dt=0.04) == {}

@@ -200,27 +200,41 @@ def test_her_ratio_fraction_and_uniform_future():
     assert abs(observed - p.sum()) < 5 * np.sqrt(np.sum(p * (1 - p)))
 
 
-@pytest.mark.parametrize("moved_only", [False, True])
-def test_relabel_moved_only_keeps_the_goals_of_a_still_scene(moved_only):
-    """Env 0's blocks never move; env 1's block 0 moves 2 cm on its episode's last step."""
-    steps, mask = 4, np.array([[True, True, False], [True, False, True]])
-    config = BufferConfig(capacity=2 * steps * 2, her_ratio=1.0, relabel_moved_only=moved_only)
+def relabel_one_episode_each(config, blocks_at, steps=4):
+    """Both envs (MASKS) play one episode of `steps` steps whose blocks at step t are
+    `blocks_at(t)` [2, K, 15], their desired goals at the table's centre with z = -1 (the
+    blocks' own z is 0). Returns 8,000 sampled transitions with the env and step each
+    came from and whether its goal was relabelled."""
     buffer = make_her_buffer(config, 2, steps, K)
 
     def obs_at(t):
-        blocks = np.zeros((2, K, 15), np.float32)
-        blocks[..., 0] = 0.1 * np.arange(K)
-        blocks[1, 0, 0] += 0.02 * (t >= steps)
         robot = np.zeros((2, 10), np.float32)
         robot[:, 3], robot[:, 5] = np.arange(2), t  # env and step, for decoding
-        return as_obs(robot, blocks, np.where(mask[..., None], -1.0, 0.0).astype(np.float32), mask)
+        goal = np.zeros((2, K, 3), np.float32)
+        goal[..., 2] = np.where(MASKS, -1.0, 0.0)
+        return as_obs(robot, blocks_at(t), goal, MASKS)
 
     state = buffer.init()
     for t in range(steps):
         state = buffer.add(state, obs_at(t), jnp.zeros((2, 4)), obs_at(t + 1), jnp.full(2, t == steps - 1))
     batch = draw(buffer, state, 8_000)
     env, t = np.asarray(batch.obs.robot[:, 3]).astype(int), np.asarray(batch.obs.robot[:, 5]).astype(int)
-    relabelled = np.asarray(batch.obs.goal[:, 0, 2]) == 0.0  # achieved goals have z = 0, desired ones -1
+    return batch, env, t, np.asarray(batch.obs.goal[:, 0, 2]) == 0.0
+
+
+@pytest.mark.parametrize("moved_only", [False, True])
+def test_relabel_moved_only_keeps_the_goals_of_a_still_scene(moved_only):
+    """Env 0's blocks never move; env 1's block 0 moves 2 cm on its episode's last step."""
+    steps = 4
+
+    def blocks_at(t):
+        blocks = np.zeros((2, K, 15), np.float32)
+        blocks[..., 0] = 0.1 * np.arange(K)
+        blocks[1, 0, 0] += 0.02 * (t >= steps)
+        return blocks
+
+    config = BufferConfig(capacity=2 * steps * 2, her_ratio=1.0, relabel_moved_only=moved_only)
+    batch, env, t, relabelled = relabel_one_episode_each(config, blocks_at, steps)
     if not moved_only:
         assert relabelled.all()
         return
@@ -231,6 +245,36 @@ def test_relabel_moved_only_keeps_the_goals_of_a_still_scene(moved_only):
     for step in range(steps):
         share = relabelled[later & (t == step)].mean()
         assert abs(share - 1 / (steps - step)) < 0.06, (step, share)
+
+
+@pytest.mark.parametrize("on_table_only", [False, True])
+def test_relabel_on_table_only_never_makes_a_goal_of_a_cube_off_the_table(on_table_only):
+    """Env 1's block 0 leaves the table (x 0.2 -> 0.3) on its episode's last step; a
+    padded slot parked off the table counts for nothing."""
+    steps = 4
+
+    def blocks_at(t):
+        blocks = np.zeros((2, K, 15), np.float32)
+        blocks[:, :, 0] = [0.2, 0.0, 0.1]  # slot 2: active in env 1 only, and parked off the table in env 0
+        blocks[0, 2, 0] = 1.0
+        blocks[1, 0, 0] += 0.1 * (t >= steps)
+        return blocks
+
+    config = BufferConfig(capacity=2 * steps * 2, her_ratio=1.0, relabel_on_table_only=on_table_only)
+    batch, env, t, relabelled = relabel_one_episode_each(config, blocks_at, steps)
+    off_table = float(describe_batch(batch)["batch_off_table_goals"])
+    assert relabelled[env == 0].all()  # env 0's parked padded slot does not stop it
+    if not on_table_only:
+        assert relabelled.all()
+        # Env 1 relabels with the final positions, off the table, with probability 1 / (T - t).
+        assert off_table == pytest.approx(np.mean((env == 1) / (steps - t)), abs=0.02)
+        return
+    assert off_table == 0.0
+    later = env == 1
+    np.testing.assert_allclose(np.asarray(batch.obs.goal)[later & relabelled, 0, 0], 0.2, atol=1e-7)  # not 0.3
+    for step in range(steps):
+        share = relabelled[later & (t == step)].mean()
+        assert abs(share - (1 - 1 / (steps - step))) < 0.06, (step, share)
 
 
 # -- 2. rewards ----------------------------------------------------------------------
@@ -412,10 +456,11 @@ def test_bad_sizes_raise(num_envs, max_episode_steps, num_slots, name):
 
 def test_describe_batch_counts_lifted_goals_and_the_met_ones():
     """Four transitions of two slots (slot 1 padded in the last): goals on the table
-    met, in the air met, in the air missed, and a padded slot's air goal (not counted)."""
+    met, in the air met, in the air missed and off the table, and a padded slot's air
+    goal off the table (neither counted)."""
     half = 0.025
-    table, air = [0.0, 0.0, half], [0.0, 0.0, half + 0.1]
-    goal = jnp.array([[table, table], [air, table], [air, table], [table, air]])  # [4, 2, 3]
+    table, air, off = [0.0, 0.0, half], [0.0, 0.0, half + 0.1], [0.3, 0.0, half]
+    goal = jnp.array([[table, table], [air, table], [air, off], [table, [0.0, 0.4, half + 0.1]]])  # [4, 2, 3]
     mask = jnp.array([[True, True], [True, True], [True, True], [True, False]])
     reward = jnp.array([1.0, 0.0, -1.0, 1.0])
     obs = as_obs(jnp.zeros((4, 10)), jnp.zeros((4, 2, 15)), goal, mask)
@@ -424,6 +469,7 @@ def test_describe_batch_counts_lifted_goals_and_the_met_ones():
     assert float(metrics["batch_lifted_goals"]) == pytest.approx(0.5)
     assert float(metrics["batch_placed"]) == pytest.approx(0.75)
     assert float(metrics["batch_lifted_placed"]) == pytest.approx(0.25)
+    assert float(metrics["batch_off_table_goals"]) == pytest.approx(0.25)
 
 
 # -- hindsight distractors -------------------------------------------------------------

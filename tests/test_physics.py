@@ -127,3 +127,21 @@ def test_mjx_agrees_with_c_mujoco_on_the_same_actions(env2, env2_steps):
     # for the cubes (seen: 0.3 mm).
     assert max(gripper_err) < 0.001, max(gripper_err)
     assert max(block_err) < 0.002, max(block_err)
+
+
+def test_a_cube_sent_sliding_stops_near_its_friction_distance():
+    """C MuJoCo, the env's model: a cube on the table given 1.3 m/s in the plane (the
+    median fastest step of a cube pushed off the table, experiments/results/LOG.md,
+    sixteenth session) slides about v^2 / 2 mu g = 8.6 cm (mu = 1) and is still within
+    0.4 s: a cube that runs farther is being pushed."""
+    model = scene.build_mj_model(1, EnvConfig().physics)
+    data = mujoco.MjData(model)
+    cube = slice(scene.ROBOT_QPOS, scene.ROBOT_QPOS + 3)
+    data.qpos[:3] = data.ctrl[:3] = [-0.2, -0.2, 0.15]  # the gripper far away
+    data.qpos[cube] = [0.0, 0.0, scene.BLOCK_HALF]
+    data.qvel[scene.ROBOT_QPOS] = 1.3
+    mujoco.mj_forward(model, data)
+    mujoco.mj_step(model, data, nstep=round(0.4 / model.opt.timestep))
+    slid = np.linalg.norm(data.qpos[cube][:2])
+    assert 0.05 < slid < 0.15, slid
+    assert np.linalg.norm(data.qvel[scene.ROBOT_QPOS : scene.ROBOT_QPOS + 3]) < 0.05

@@ -265,6 +265,8 @@ BAD_INPUT = [  # 39 cases over the four CLIs; the benchmarks' own are in test_be
     (evaluate_lib, ["--checkpoint", "/tmp", "--episodes", "0"], "--episodes"),
     (evaluate_lib, ["--checkpoint", "/tmp", "--task", "castle"], "--task"),
     (evaluate_lib, ["--checkpoint", "/tmp", "--video", "out.gif"], "--video"),
+    (evaluate_lib, ["--checkpoint", "/tmp", "--video", "out.mp4", "--video-of", "topple"], "--video-of"),
+    (evaluate_lib, ["--checkpoint", "/tmp", "--video-of", "failed"], "--video-of"),  # no --video
     (evaluate_lib, ["--run-dir", "{mlp}", "--blocks", "4"], "--blocks"),  # an MLP reads at most 2 slots
     (scripted_lib, ["--blocks", "0"], "--blocks"),
     (scripted_lib, ["--episodes", "0"], "--episodes"),

@@ -40,6 +40,12 @@ BLOCK_COLORS = (  # the paper's colours for blocks 1-6, then three more
 )
 
 
+def outside_table(pos):
+    """[...] whether points [..., >=2] lie outside the table top's footprint in the
+    plane: numpy or JAX arrays alike (`abs` and comparisons only)."""
+    return (abs(pos[..., 0]) > TABLE_HALF[0]) | (abs(pos[..., 1]) > TABLE_HALF[1])
+
+
 def build_mj_model(num_blocks: int, physics: PhysicsConfig) -> mujoco.MjModel:
     """Compile the scene with `num_blocks` free cubes and the given physics settings."""
     spec = mujoco.MjSpec.from_file(str(XML_PATH))
