@@ -40,10 +40,10 @@ from stackjax.agent.sac import SAC, SACState
 from stackjax.cli import exit_with_error, parse_or_exit, require_positive
 from stackjax.config import Impl, StartConfig
 from stackjax.env.reward import DELTA, blocks_placed
-from stackjax.env.scene import BLOCK_HALF
+from stackjax.env.scene import BLOCK_HALF, off_table
 from stackjax.env.stack import Observation, StackEnv
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize
-from stackjax.failures import failure_modes, off_table
+from stackjax.failures import failure_modes
 from stackjax.provenance import stamp
 
 LAUNCH_SPEED = 0.3  # m/s in the plane: a cube faster than this over a step is on its way
@@ -202,7 +202,7 @@ def failure_modes_by_goal(result: dict) -> dict:
 
 def off_table_crossings(result: dict, dt: float) -> dict:
     """Of the episodes of a recorded evaluation in which a cube leaves the table
-    (`stackjax.failures.off_table`, out of the gripper's reach): their share and success
+    (`stackjax.env.scene.off_table`, out of the gripper's reach): their share and success
     rate, and over the step at whose end the first such cube is past the edge, the
     medians of its speed in the plane (m/s) and of its distance from the gripper at the
     step's start (m), and the share of those cubes still more than 1 cm up. A cube

@@ -31,16 +31,11 @@ TOPPLE_STEPS = 5  # ... within this many steps
 OSCILLATION_CHANGES = 4  # ups and downs of the placed count in the second half
 
 
-def off_table(block_pos: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """[T] whether any active block lies outside the table top's footprint."""
-    return np.any(scene.outside_table(block_pos) & mask, axis=-1)
-
-
 def classify(block_pos: np.ndarray, placed: np.ndarray, mask: np.ndarray) -> str:
     """The failure mode (one of MODES) of one failed episode, from its block positions
     after each step [T, K, 3], blocks placed after each step [T] and active slots [K]."""
     n = int(mask.sum())
-    fell = off_table(block_pos, mask)  # [T]
+    fell = np.asarray(scene.off_table(block_pos, mask))  # [T]
     complete = placed >= n  # [T]
     if fell.any():
         first_fall = int(np.argmax(fell))

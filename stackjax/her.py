@@ -24,7 +24,7 @@ from stackjax.cli import require_in_range
 from stackjax.config import AIR_HEIGHT, BufferConfig
 from stackjax.env.goals import centre_box, has_lifted_goal
 from stackjax.env.reward import DELTA, compute_reward, is_success
-from stackjax.env.scene import BLOCK_HALF, outside_table
+from stackjax.env.scene import BLOCK_HALF, off_table
 from stackjax.env.stack import (
     ACTION_SIZE,
     BLOCK_FEATURES,
@@ -209,7 +209,7 @@ def make_her_buffer(
             moved = jnp.linalg.norm(achieved - now, axis=-1) >= MOVED  # [B, K]
             relabel &= jnp.any(mask & moved, axis=-1)
         if config.relabel_on_table_only:
-            relabel &= ~jnp.any(mask & outside_table(achieved), axis=-1)
+            relabel &= ~off_table(achieved, mask)
         goal = jnp.where(relabel[:, None, None], achieved, state.goal[row])  # [B, K, 3]
         obs = Observation(robot=state.robot[row, t], blocks=state.blocks[row, t], goal=goal, mask=mask)
         next_obs = Observation(robot=state.robot[row, t + 1], blocks=state.blocks[row, t + 1], goal=goal, mask=mask)
@@ -302,12 +302,12 @@ def describe_batch(batch: Transition) -> dict[str, jax.Array]:
     lift. A policy that stops lifting stops producing the last. `batch_off_table_goals`
     put some active cube outside the table top (hindsight goals of a knocked-off cube)."""
     lifted = has_lifted_goal(batch.obs.goal, batch.obs.mask, min_lift=BLOCK_HALF)  # [B]
-    off_table = jnp.any(batch.obs.mask & outside_table(batch.obs.goal), axis=-1)  # [B]
+    goal_off_table = off_table(batch.obs.goal, batch.obs.mask)  # [B]
     placed = batch.reward >= 0  # [B]
     share = lambda x: jnp.mean(x.astype(jnp.float32))
     return {
         "batch_lifted_goals": share(lifted),
         "batch_placed": share(placed),
         "batch_lifted_placed": share(lifted & placed),
-        "batch_off_table_goals": share(off_table),
+        "batch_off_table_goals": share(goal_off_table),
     }

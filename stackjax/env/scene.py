@@ -40,10 +40,12 @@ BLOCK_COLORS = (  # the paper's colours for blocks 1-6, then three more
 )
 
 
-def outside_table(pos):
-    """[...] whether points [..., >=2] lie outside the table top's footprint in the
-    plane: numpy or JAX arrays alike (`abs` and comparisons only)."""
-    return (abs(pos[..., 0]) > TABLE_HALF[0]) | (abs(pos[..., 1]) > TABLE_HALF[1])
+def off_table(pos, mask):
+    """[...] whether any active cube of positions [..., K, >=2] (mask [..., K]) lies
+    outside the table top's footprint in the plane, out of the gripper's reach: numpy or
+    JAX arrays alike (`abs`, comparisons and `.any` only)."""
+    outside = (abs(pos[..., 0]) > TABLE_HALF[0]) | (abs(pos[..., 1]) > TABLE_HALF[1])  # [..., K]
+    return (outside & mask).any(axis=-1)
 
 
 def build_mj_model(num_blocks: int, physics: PhysicsConfig) -> mujoco.MjModel:
