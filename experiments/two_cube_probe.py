@@ -11,6 +11,9 @@ https://arxiv.org/abs/1912.11032; `experiments/results/LOG.md`, 2026-12-16):
   placed, split by its goal, and for goals more than DELTA up whether it rose and by
   how much it missed. A policy that places cube 0 only with cube 1 hidden has an
   attention that cannot yet tell the cubes apart;
+- of the free failures, the share whose gripper is frozen at the end, and where: resting
+  on a cube's top face with its fingers open, holding a cube, or at its servo range's
+  bound;
 - placed starts (the cube whose goal is not the highest starts at it): success, split by
   table and lifted goals. These are the second placement of a free episode on its own.
 
@@ -47,6 +50,9 @@ from stackjax.failures import failure_modes
 from stackjax.provenance import stamp
 
 LAUNCH_SPEED = 0.3  # m/s in the plane: a cube faster than this over a step is on its way
+FROZEN_STEPS = 30  # control steps (1.2 s) at an episode's end over which a gripper may be frozen
+FROZEN_SPAN = 0.01  # m: a frozen gripper stays this close to its mean position over them
+GRIP_SLACK = 0.005  # m: fingers this close to a cube's half-width are closed on it
 
 
 @dataclasses.dataclass(frozen=True)
@@ -253,6 +259,52 @@ def off_table_crossings(result: dict, dt: float) -> dict:
     }
 
 
+def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -> dict:
+    """Of the failed episodes of a recorded evaluation, the share whose gripper is frozen:
+    it stays within FROZEN_SPAN of its mean position over the last FROZEN_STEPS steps.
+    Of those, the share resting on a cube (fingers open wider than a cube, the nearest
+    active cube within the fingers' opening of the grip site in the plane and more than
+    BLOCK_HALF below it: a pad on the cube's top face) with the median of the vertical
+    action they command meanwhile (-1 pushes down: the policy would descend and the
+    pad stops it), the share holding a cube (fingers within GRIP_SLACK of a cube's
+    half-width, a cube within 2 BLOCK_HALF of the grip site), the share at a bound of
+    the gripper's servo range (within FROZEN_SPAN of it on some axis: driven into the
+    workspace's wall or ceiling), and the median height of the frozen grip sites (m).
+    `actions` [T, E, 4] are the policy's at each step, `ctrl_range` [5, 2] the servos'
+    ranges (m: the grip site's x, y and z, then the fingers'). Empty where no episode
+    failed."""
+    failed = ~np.asarray(result["success"])  # [E]
+    if not failed.any():
+        return {}
+    robot = np.asarray(result["obs"].robot)[-FROZEN_STEPS:, failed]  # [S, F, 10]
+    grip = robot[..., :3]  # [S, F, 3]
+    frozen = np.linalg.norm(grip - grip.mean(0), axis=-1).max(0) < FROZEN_SPAN  # [F]
+    summary = {"failures": int(failed.sum()), "frozen_share": float(frozen.mean())}
+    if not frozen.any():
+        return summary
+    cubes = np.asarray(result["block_pos"])[-1, failed]  # [F, K, 3]
+    inactive = np.where(np.asarray(result["masks"])[failed], 0.0, np.inf)  # [F, K]
+    offset = cubes - grip[-1][:, None]  # [F, K, 3] from the grip site at the end
+    nearest = np.argmin(np.linalg.norm(offset, axis=-1) + inactive, axis=-1)  # [F]
+    offset = offset[np.arange(len(offset)), nearest]  # [F, 3]
+    fingers = robot[-1, :, 3:5].min(-1)  # [F] the less open finger
+    finger_open = ctrl_range[3, 1]
+    on_cube = (fingers > BLOCK_HALF + GRIP_SLACK) & (np.linalg.norm(offset[:, :2], axis=-1) < finger_open)
+    on_cube &= -offset[:, 2] > BLOCK_HALF
+    holding = (np.abs(fingers - BLOCK_HALF) < GRIP_SLACK) & (np.linalg.norm(offset, axis=-1) < 2 * BLOCK_HALF)
+    at_bound = np.any(np.abs(grip[-1, :, :, None] - ctrl_range[:3]) < FROZEN_SPAN, axis=(-2, -1))  # [F]
+    summary |= {
+        "frozen_on_cube_share": float(on_cube[frozen].mean()),
+        "frozen_holding_share": float(holding[frozen].mean()),
+        "frozen_at_bound_share": float(at_bound[frozen].mean()),
+        "frozen_gripper_height": float(np.median(grip[-1, frozen, 2])),
+    }
+    if (on_cube & frozen).any():
+        action_z = np.asarray(actions)[-FROZEN_STEPS:, failed, 2]  # [S, F]
+        summary["frozen_on_cube_action_z"] = float(np.median(action_z[:, on_cube & frozen]))
+    return summary
+
+
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:
     sac, agent, trained = load_policy(checkpoint, 2)
     env = policy_env(sac, trained, "pick_and_place", 2, args.episodes, args.impl)
@@ -262,6 +314,7 @@ def probe(checkpoint: pathlib.Path, args: Args) -> dict:
         return run_episodes(env, policy, agent, args.episodes, args.seed, record=True)
 
     free, hidden, from_placed = play(env, sac), play(env, HidingPolicy(sac, 1)), play(placed_env, sac)
+    free_actions = jax.vmap(lambda obs: sac.act(agent, obs, None, deterministic=True))(free["obs"])  # [T, E, 4]
     cube0, cube1 = placed_at_end(free)[:, :2].mean(0)
     return {
         "policy": str(checkpoint),
@@ -271,6 +324,7 @@ def probe(checkpoint: pathlib.Path, args: Args) -> dict:
         "free_table_goal_failures": table_goal_failures(free),
         "free_failure_modes": failure_modes_by_goal(free),
         "free_off_table": off_table_crossings(free, env.dt),
+        "free_frozen": frozen_failures(free, np.asarray(free_actions), env.mj_model.actuator_ctrlrange),
         "cube1_hidden": cube0_placed_summary(hidden),
         # cubes at their goals after the first step: 1 if the placed start took
         "placed_starts": {**summarize(from_placed), "placed_after_first_step": float(from_placed["placed"][0].mean())},

@@ -23,6 +23,7 @@ TASKS: tuple[str, ...] = ("pick_and_place", "tower", "multi_tower", "pyramid")
 IMPLS: tuple[str, ...] = ("jax", "warp")
 MIN_BLOCKS, MAX_BLOCKS = 1, 9
 STEPS_PER_BLOCK = 50  # episode length per active block (SPEC section 1)
+BLOCK_HALF = 0.025  # m: half a cube's edge
 AIR_HEIGHT = 0.45  # m: pick-and-place's highest air goal above the table (SPEC section 3)
 # Fewest blocks each task needs to be what its name says.
 TASK_MIN_BLOCKS = {"pick_and_place": 1, "tower": 1, "multi_tower": 3, "pyramid": 3}
@@ -101,6 +102,13 @@ class PhysicsConfig:
     """Half-width of the gripper-action interval, centred on 0, over which both finger
     targets go from closed to open: 1 spreads it over all of [-1, 1]; a small value makes
     the gripper a near open/close switch, as the original's is (ctrl = q + a at kp 30000)."""
+    finger_open: float = 0.035
+    """How far each finger pad's inner face opens from the centre line (m): the finger
+    servos' range is [0, finger_open]. At 0.035 an open gripper clears a 5 cm cube by
+    1 cm on each side; coming down 1.5-2.5 cm off the cube's centre along the finger
+    axis, a pad shoves the cube aside, and 3 cm off it stops on the cube's top. The
+    original's Fetch fingers open to about 0.05 (2.6 cm clear). Over 0.025, a cube's
+    half-width."""
 
     def __post_init__(self):
         require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
@@ -110,6 +118,10 @@ class PhysicsConfig:
             raise ValueError(f"contact_timeconst must be at least {least}; got {self.contact_timeconst!r}")
         if not self.finger_ramp <= 1.0:
             raise ValueError(f"finger_ramp must be in (0, 1]; got {self.finger_ramp!r}")
+        if not self.finger_open > BLOCK_HALF:
+            raise ValueError(
+                f"finger_open must be over a cube's half-width, {BLOCK_HALF:g} m; got {self.finger_open!r}"
+            )
 
     @property
     def control_dt(self) -> float:
@@ -326,6 +338,10 @@ class TrainConfig:
     (None: runs/<curriculum>-<arch>-blocks<N>-seed<S>)."""
     resume: bool = False
     """Continue from the latest checkpoint in --run-dir."""
+    resume_new_physics: bool = False
+    """With --resume, let the physics flags differ from the checkpoint's: the policy goes
+    on training in the changed scene (e.g. --finger-open), which the run's config and
+    checkpoints then record; the log names what changed."""
     max_minutes: float | None = None
     """Stop this process after this many minutes of wall-clock, saving a checkpoint after
     the running chunk and its evaluation if one is due (a time-boxed or preemptible
@@ -387,6 +403,8 @@ class TrainConfig:
         require_positive(self, "eval_every", "eval_episodes")
         if self.max_minutes is not None:
             require_positive(self, "max_minutes")
+        if self.resume_new_physics and not self.resume:
+            raise ValueError("resume_new_physics: only a resumed run (--resume) has a checkpoint's physics to change")
         if self.devices is not None:
             require_positive(self, "devices")
         if self.advance_patience is not None:

@@ -257,20 +257,32 @@ def config_to_dict(config: TrainConfig) -> dict:
     return json.loads(json.dumps(dataclasses.asdict(config), default=str))
 
 
-def check_resumable(config: TrainConfig, trained: dict) -> None:
-    """Raise ValueError if a checkpoint trained with `trained` cannot continue as `config`."""
+def check_resumable(config: TrainConfig, trained: dict) -> list[str]:
+    """Raise ValueError if a checkpoint trained with `trained` cannot continue as
+    `config`; returns the physics fields that change (as "name a -> b"), which only
+    --resume-new-physics allows."""
     now, default = config_to_dict(config), config_to_dict(TrainConfig())
+    changed = []
     for name in RESUME_MATCH_FIELDS:
         before = trained.get(name, default[name])  # a field newer than the checkpoint had its default
         if isinstance(before, dict):  # the same for the fields of a nested config
             before = {**default[name], **before}
+        if name == "physics" and config.resume_new_physics:
+            changed = [
+                f"{field} {before[field]!r} -> {value!r}"
+                for field, value in now[name].items()
+                if before[field] != value
+            ]
+            continue
         if before != now[name]:
-            raise ValueError(f"resume: the checkpoint has {name}={before!r}; got {now[name]!r}")
+            hint = " (--resume-new-physics lets the physics change)" if name == "physics" else ""
+            raise ValueError(f"resume: the checkpoint has {name}={before!r}; got {now[name]!r}{hint}")
     for name in AGENT_SHAPE_FIELDS:
         if trained["agent"][name] != now["agent"][name]:
             raise ValueError(
                 f"resume: the checkpoint has {name}={trained['agent'][name]!r}; got {now['agent'][name]!r}"
             )
+    return changed
 
 
 class TrainingDiverged(RuntimeError):
@@ -328,7 +340,7 @@ class _Run:
         problems = []
         if config.resume:
             self.agent, self.key, meta, problems = self.checkpointer.restore_newest_readable(self.agent)
-            check_resumable(config, meta["config"])
+            physics_changes = check_resumable(config, meta["config"])
             self.progress = Progress(**meta["progress"])
             # What was logged after the checkpoint is redone: drop it so steps never go back.
             truncate_metrics(self.run_dir, self.progress.env_steps)
@@ -340,6 +352,10 @@ class _Run:
             self.logger.message(f"checkpoint {problem}: skipped")
         if config.resume:
             self.logger.message(f"resumed from step {self.progress.env_steps:,} in {self.checkpointer.directory}")
+            if physics_changes:
+                self.logger.message(
+                    f"physics changed at step {self.progress.env_steps:,}: {', '.join(physics_changes)}"
+                )
         self.process_started = time.perf_counter()
         self.started = self.process_started - self.progress.wall_s
         self.stopped = self.diverged = False

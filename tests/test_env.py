@@ -146,18 +146,20 @@ def test_quat_to_euler_matches_mujoco(euler):
 
 
 @pytest.mark.parametrize(
-    ("ramp", "grip_actions", "openings"),
-    [
-        (1.0, [-1.0, -0.5, 0.0, 0.5, 1.0], [0.0, 0.25, 0.5, 0.75, 1.0]),  # linear over [-1, 1]
-        (0.05, [-1.0, -0.05, 0.0, 0.025, 0.05, 0.3], [0.0, 0.0, 0.5, 0.75, 1.0, 1.0]),  # near switch
+    ("physics", "grip_actions", "finger_targets"),
+    [  # linear over [-1, 1]; a near switch; linear, wider open
+        (PhysicsConfig(), [-1.0, -0.5, 0.0, 0.5, 1.0], [0.0, 0.00875, 0.0175, 0.02625, 0.035]),
+        (PhysicsConfig(finger_ramp=0.05), [-1.0, -0.05, 0.0, 0.025, 0.05, 0.3], [0, 0, 0.0175, 0.02625, 0.035, 0.035]),
+        (PhysicsConfig(finger_open=0.05), [-1.0, 0.0, 1.0], [0.0, 0.025, 0.05]),
     ],
 )
-def test_finger_ramp_maps_the_gripper_action_to_finger_targets(ramp, grip_actions, openings):
-    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=1, physics=PhysicsConfig(finger_ramp=ramp)))
+def test_finger_ramp_and_opening_map_the_gripper_action_to_finger_targets(physics, grip_actions, finger_targets):
+    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=1, physics=physics))
     ctrl = jnp.concatenate([jnp.asarray(scene.GRIPPER_START), jnp.zeros(2)])
-    for grip_action, opening in zip(grip_actions, openings, strict=True):
+    np.testing.assert_allclose(env.mj_model.actuator_ctrlrange[3:], [[0.0, physics.finger_open]] * 2)
+    for grip_action, target in zip(grip_actions, finger_targets, strict=True):
         new = env.apply_action(ctrl, jnp.array([0.0, 0.0, 0.0, grip_action]))
-        np.testing.assert_allclose(new[3:], scene.FINGER_OPEN * opening, atol=1e-7)
+        np.testing.assert_allclose(new[3:], target, atol=1e-7)
         np.testing.assert_allclose(new[:3], ctrl[:3], atol=1e-7)  # the gripper target stays
 
 
@@ -251,8 +253,10 @@ def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up()
     assert (np.abs(after[:, 2] - blocks[rows, held, 2]) < 0.015).all()
 
 
-def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts():
-    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(pregrasp_start_prob=1.0)))
+@pytest.mark.parametrize("finger_open", [0.035, 0.05])
+def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(finger_open):
+    physics, starts = PhysicsConfig(finger_open=finger_open), StartConfig(pregrasp_start_prob=1.0)
+    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=starts, physics=physics))
     reset, step = jax.jit(jax.vmap(env.reset)), jax.jit(jax.vmap(env.step))
     start = reset(jax.random.split(jax.random.key(10), B))
     grip, blocks = np.asarray(start.obs.gripper_pos), np.asarray(start.obs.block_pos)
@@ -260,8 +264,8 @@ def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(
     rows = np.arange(B)
     np.testing.assert_allclose(grip, blocks[rows, held], atol=1e-6)  # grip site at a cube's centre
     np.testing.assert_allclose(blocks[..., 2], scene.BLOCK_HALF)  # on the table
-    np.testing.assert_allclose(start.data.qpos[:, 3:5], scene.FINGER_OPEN)  # fingers open
-    np.testing.assert_allclose(start.data.ctrl[:, 3:5], scene.FINGER_OPEN)
+    np.testing.assert_allclose(start.data.qpos[:, 3:5], finger_open)  # fingers open
+    np.testing.assert_allclose(start.data.ctrl[:, 3:5], finger_open)
     # Closing in place for 3 steps, then up for 10: the cube goes up in the hand.
     close, up_closed = (jnp.tile(jnp.array(a), (B, 1)) for a in ([0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 1.0, -1.0]))
     state = start
@@ -284,7 +288,7 @@ def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held
     held_only, both = reset(grasp_start_prob=0.3), reset(grasp_start_prob=0.3, pregrasp_start_prob=0.3)
     at_cube = np.isclose(np.asarray(both.obs.gripper_pos)[:, None], np.asarray(both.obs.block_pos)).all(-1).any(-1)
     held = np.asarray(both.data.qpos[:, 3] == scene.BLOCK_HALF)
-    pregrasp = at_cube & np.asarray(both.data.qpos[:, 3] == scene.FINGER_OPEN)
+    pregrasp = at_cube & np.asarray(both.data.qpos[:, 3] == PhysicsConfig().finger_open)
     assert 0.25 < held.mean() < 0.35 and 0.25 < pregrasp.mean() < 0.35, (held.mean(), pregrasp.mean())
     assert not (held & pregrasp).any()
     np.testing.assert_array_equal(held, np.asarray(held_only.data.qpos[:, 3] == scene.BLOCK_HALF))

@@ -373,3 +373,35 @@ def test_off_table_crossings_tell_a_batted_cube_from_a_carried_one():
     assert crossings["launch_toward_goal_share"] == pytest.approx(0.5)
     masks_nothing_off = {**result, "block_pos": before}
     assert two_cube_probe.off_table_crossings(masks_nothing_off, dt=0.04) == {}
+
+
+def test_frozen_failures_tell_a_gripper_resting_on_a_cube_from_one_holding_it():
+    """Five episodes, each with one cube and the gripper still over the last steps but in
+    episode 2: resting with open fingers 4 cm above a cube it is 3 cm beside, pushing
+    down; holding a cube at 20 cm; moving 1 cm a step; at 60 cm (the ceiling) with closed
+    fingers; and still in a success, which does not count."""
+    steps, half = two_cube_probe.FROZEN_STEPS + 2, 0.025
+    grip = np.array([[0.0, 0.0, 0.066], [0.1, 0.0, 0.2], [0.0, 0.0, 0.1], [0.0, 0.0, 0.6], [0.0, 0.0, 0.1]])
+    gripper = np.tile(grip, (steps, 1, 1))  # [T, E=5, 3]
+    gripper[:, 2, 0] = 0.01 * np.arange(steps)
+    robot = np.concatenate([gripper, np.zeros((steps, 5, 7))], -1)
+    robot[..., 3:5] = np.array([0.035, 0.025, 0.035, 0.01, 0.035])[:, None]  # finger openings
+    cubes = np.array([[0.0, 0.03, half], [0.1, 0.0, 0.2], [0.3, 0.0, half], [0.2, 0.2, half], [0.0, 0.0, half]])
+    block_pos = np.tile(cubes[:, None], (steps, 1, 1, 1))  # [T, E, K=1, 3]
+    actions = np.zeros((steps, 5, 4))
+    actions[..., 2] = -0.9
+    result = {
+        "obs": Observation(robot=robot, blocks=None, goal=None, mask=None),
+        "block_pos": block_pos,
+        "masks": np.ones((5, 1), bool),
+        "success": np.array([False, False, False, False, True]),
+    }
+    ctrl_range = np.array([[-0.25, 0.25], [-0.35, 0.35], [0.02, 0.6], [0.0, 0.035], [0.0, 0.035]])
+    frozen = two_cube_probe.frozen_failures(result, actions, ctrl_range)
+    assert frozen["failures"] == 4 and frozen["frozen_share"] == pytest.approx(0.75)
+    assert frozen["frozen_on_cube_share"] == pytest.approx(1 / 3)
+    assert frozen["frozen_holding_share"] == pytest.approx(1 / 3)
+    assert frozen["frozen_at_bound_share"] == pytest.approx(1 / 3)  # the one at 60 cm, the ceiling
+    assert frozen["frozen_gripper_height"] == pytest.approx(0.2)
+    assert frozen["frozen_on_cube_action_z"] == pytest.approx(-0.9)
+    assert two_cube_probe.frozen_failures({**result, "success": np.ones(5, bool)}, actions, ctrl_range) == {}

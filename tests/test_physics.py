@@ -1,6 +1,8 @@
 """Physics fidelity of the scene under both MJX implementations, jax and warp (SPEC
 section 8, the foundation and environment-speed issues). Warp runs on the CPU too."""
 
+import dataclasses
+
 import jax
 import jax.numpy as jnp
 import mujoco
@@ -145,3 +147,32 @@ def test_a_cube_sent_sliding_stops_near_its_friction_distance():
     slid = np.linalg.norm(data.qpos[cube][:2])
     assert 0.05 < slid < 0.15, slid
     assert np.linalg.norm(data.qvel[scene.ROBOT_QPOS : scene.ROBOT_QPOS + 3]) < 0.05
+
+
+@pytest.mark.parametrize(("finger_open", "straddles"), [(0.035, False), (0.05, True)])
+def test_an_open_gripper_3cm_off_a_cube_along_the_finger_axis_stops_on_it_unless_wide_open(finger_open, straddles):
+    """C MuJoCo, the env's model: the open gripper, 3 cm off a cube's centre along the
+    finger axis (y), is sent down to the cube's centre for 1 s. At a 3.5 cm opening one
+    pad lies wholly over the cube's top face and stops on it, as in the frozen failures
+    of experiments/results/LOG.md (seventeenth session; up to 2.5 cm off, a pad only
+    catches the cube's edge and shoves it aside); at 5 cm, about the original's opening,
+    the pads pass either side, and closing then lifts the cube."""
+    physics = dataclasses.replace(EnvConfig().physics, finger_open=finger_open)
+    model = scene.build_mj_model(1, physics)
+    data = mujoco.MjData(model)
+    cube = slice(scene.ROBOT_QPOS, scene.ROBOT_QPOS + 3)
+    data.qpos[cube] = [0.0, 0.0, scene.BLOCK_HALF]
+    data.qpos[:3] = data.ctrl[:3] = [0.0, 0.03, 0.15]
+    data.qpos[3:5] = data.ctrl[3:5] = finger_open
+    data.ctrl[2] = scene.BLOCK_HALF
+    mujoco.mj_forward(model, data)
+    mujoco.mj_step(model, data, nstep=round(1.0 / model.opt.timestep))
+    if not straddles:  # the pads reach 2 cm below the grip site: it stays that far over the top
+        assert data.qpos[2] > 2 * scene.BLOCK_HALF + 0.015, data.qpos[2]
+        return
+    assert data.qpos[2] < scene.BLOCK_HALF + 0.005, data.qpos[2]  # down at the cube's centre
+    data.ctrl[3:5] = 0.0  # close
+    mujoco.mj_step(model, data, nstep=round(0.5 / model.opt.timestep))
+    data.ctrl[2] = 0.15  # lift
+    mujoco.mj_step(model, data, nstep=round(1.0 / model.opt.timestep))
+    assert data.qpos[cube][2] > 0.1, data.qpos[cube]

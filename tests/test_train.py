@@ -286,11 +286,19 @@ def test_resume_refuses_other_stages_and_reads_checkpoints_older_than_a_field():
     trained = train_lib.config_to_dict(switch)
     del trained["physics"]["contact_timeconst"]
     train_lib.check_resumable(switch, trained)
-    with pytest.raises(ValueError, match="resume: the checkpoint has physics="):
+    with pytest.raises(ValueError, match="resume: the checkpoint has physics=.*--resume-new-physics"):
         train_lib.check_resumable(TrainConfig(), trained)
+    # --resume-new-physics lets it change, and names what changed.
+    wider = TrainConfig(physics=PhysicsConfig(finger_ramp=0.05, finger_open=0.05), resume=True, resume_new_physics=True)
+    assert train_lib.check_resumable(wider, trained) == ["finger_open 0.035 -> 0.05"]
+    assert train_lib.check_resumable(dataclasses.replace(wider, physics=switch.physics), trained) == []
+    with pytest.raises(ValueError, match="resume: the checkpoint has air_heights"):  # the rest must still match
+        train_lib.check_resumable(dataclasses.replace(wider, air_heights=(0.1,)), trained)
+    with pytest.raises(ValueError, match="resume_new_physics: only a resumed run"):
+        TrainConfig(resume_new_physics=True)
 
 
-def test_resume_continues_from_the_checkpoint(tmp_path):
+def test_resume_continues_from_the_checkpoint(tmp_path, capsys):
     chunk = NUM_ENVS * CHUNK_STEPS
     first = train_lib.train(tiny_config(tmp_path / "run", 8 * chunk), make_env=reach_envs)
     assert not first["done"] and first["env_steps"] == 8 * chunk
@@ -308,6 +316,12 @@ def test_resume_continues_from_the_checkpoint(tmp_path):
     resumed_alpha = next(r["train/alpha"] for r in train[8:] if r["train/alpha"] is not None)
     np.testing.assert_allclose(resumed_alpha, float(np.exp(saved.log_alpha)), rtol=0.01)
     assert abs(float(np.exp(saved.log_alpha)) - 1.0) > 0.01
+    # A third segment in a changed scene: the log says so and the run records it.
+    wider = tiny_config(tmp_path / "run", 15 * chunk, resume=True, resume_new_physics=True)
+    wider = dataclasses.replace(wider, physics=PhysicsConfig(finger_open=0.05))
+    assert train_lib.train(wider, make_env=reach_envs)["env_steps"] == 15 * chunk
+    assert f"physics changed at step {14 * chunk:,}: finger_open 0.035 -> 0.05" in capsys.readouterr().err
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["physics"]["finger_open"] == 0.05
 
 
 def test_sigterm_saves_and_returns(tmp_path):

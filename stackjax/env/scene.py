@@ -13,15 +13,13 @@ import pathlib
 import mujoco
 import numpy as np
 
-from stackjax.config import PhysicsConfig
+from stackjax.config import BLOCK_HALF, PhysicsConfig
 
 XML_PATH = pathlib.Path(__file__).parent / "xmls" / "gripper_table.xml"
 
-BLOCK_HALF = 0.025  # cube half edge (m)
 TABLE_HALF = (0.25, 0.35)  # drawn table top half-size (m), centred on the origin
 GRIPPER_START = (0.0, 0.0, 0.15)  # grip site at reset, 15 cm over the table
 SPAWN_RANGE = 0.15  # cubes and goals lie within +-SPAWN_RANGE of the gripper's start xy
-FINGER_OPEN = 0.035  # finger travel (m): pad inner face distance from the centre line
 PARK_X = 1.0  # inactive cubes rest in a row at x >= PARK_X, out of the gripper's reach
 PARK_SPACING = 0.1
 
@@ -76,6 +74,8 @@ def build_mj_model(num_blocks: int, physics: PhysicsConfig) -> mujoco.MjModel:
         goal_site.rgba = [*BLOCK_COLORS[i], 0.3]
     for pad in ("pad_left", "pad_right"):
         spec.geom(pad).friction[0] = physics.pad_friction
+    for finger in ("finger_left", "finger_right"):
+        spec.actuator(finger).ctrlrange = [0.0, physics.finger_open]
     model = spec.compile()
     for name in ("grip_x", "grip_y", "grip_z"):
         _set_position_gain(model, name, physics.gripper_kp)

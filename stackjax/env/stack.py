@@ -147,7 +147,7 @@ class StackEnv:
         active = jnp.arange(n) < num_active
         block_pos = jnp.where(active[:, None], start, self._parked)  # [N, 3]
         gripper = jnp.asarray(scene.GRIPPER_START, jnp.float32)
-        fingers, finger_targets = jnp.full(2, scene.FINGER_OPEN), jnp.full(2, scene.FINGER_OPEN)
+        fingers = finger_targets = jnp.full(2, self.config.physics.finger_open)
         starts = self.config.starts
         held_prob, pregrasp_prob = starts.grasp_start_prob, starts.pregrasp_start_prob
         if starts.placed_start_prob > 0:  # static, as below
@@ -248,7 +248,7 @@ class StackEnv:
         action = jnp.clip(action, -1.0, 1.0)
         target = ctrl[:3] + ACTION_SCALE * action[:3]
         opening = jnp.clip(0.5 + action[3] / (2.0 * self.config.physics.finger_ramp), 0.0, 1.0)
-        fingers = jnp.full(2, scene.FINGER_OPEN * opening)
+        fingers = jnp.full(2, self.config.physics.finger_open * opening)
         return jnp.clip(jnp.concatenate([target, fingers]), self._ctrl_low, self._ctrl_high)
 
     # -- observation ---------------------------------------------------------------

@@ -13,7 +13,6 @@ import jax.numpy as jnp
 import numpy as np
 
 from stackjax.config import EnvConfig, StartConfig
-from stackjax.env import scene
 from stackjax.env.goals import has_lifted_goal
 from stackjax.env.stack import StackEnv
 from stackjax.evaluate import load_policy, trained_physics
@@ -37,7 +36,7 @@ free = jax.vmap(free_env.reset)(keys)
 held = jax.vmap(held_env.reset)(keys)
 air = np.asarray(has_lifted_goal(free.obs.goal, free.obs.mask)) & (np.asarray(free.obs.goal[:, 0, 2]) > 0.15)
 # open fingers around the cube: the held state with fingers opened (qpos and obs)
-opened = held.replace(data=held.data.replace(qpos=held.data.qpos.at[:, 3:5].set(scene.FINGER_OPEN)))
+opened = held.replace(data=held.data.replace(qpos=held.data.qpos.at[:, 3:5].set(held_env.config.physics.finger_open)))
 step = jax.jit(jax.vmap(held_env.step))
 opened = step(opened, jnp.tile(jnp.array([0.0, 0.0, 0.0, 1.0]), (E, 1)))  # one still step: obs consistent
 

@@ -3,7 +3,8 @@
      servos: the same role as the original's mocap weld (SPEC section 1) with fewer
      degrees of freedom and no equality constraint. Collision bits: 1 table, 2 cube,
      4 finger pad; pads touch cubes and the table, never each other. Joints carry no
-     limits: the servos' ctrlrange bounds the targets, and the JAX implementation
+     limits: the servos' ctrlrange bounds the targets (the fingers' is set from
+     PhysicsConfig.finger_open in scene.py), and the JAX implementation
      would pay for every limit row on every step. -->
 <mujoco model="stackjax">
   <compiler angle="radian" autolimits="true"/>
