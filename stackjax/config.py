@@ -107,8 +107,9 @@ class PhysicsConfig:
     servos' range is [0, finger_open]. At 0.035 an open gripper clears a 5 cm cube by
     1 cm on each side; coming down 1.5-2.5 cm off the cube's centre along the finger
     axis, a pad shoves the cube aside, and 3 cm off it stops on the cube's top. The
-    original's Fetch fingers open to about 0.05 (2.6 cm clear). Over 0.025, a cube's
-    half-width."""
+    original's Fetch fingers open to about 0.05 (2.6 cm clear), but there the scripted
+    expert, releasing by opening fully, knocks a pyramid's neighbouring cubes (45 % on the
+    3-pyramid). Over 0.025, a cube's half-width."""
 
     def __post_init__(self):
         require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
