@@ -305,6 +305,11 @@ def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -
     return summary
 
 
+def policy_actions(sac: SAC, agent: SACState, result: dict) -> np.ndarray:
+    """The deterministic policy's actions [T, E, 4] at every recorded observation."""
+    return np.asarray(jax.vmap(lambda obs: sac.act(agent, obs, None, deterministic=True))(result["obs"]))
+
+
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:
     sac, agent, trained = load_policy(checkpoint, 2)
     env = policy_env(sac, trained, "pick_and_place", 2, args.episodes, args.impl)
@@ -314,7 +319,6 @@ def probe(checkpoint: pathlib.Path, args: Args) -> dict:
         return run_episodes(env, policy, agent, args.episodes, args.seed, record=True)
 
     free, hidden, from_placed = play(env, sac), play(env, HidingPolicy(sac, 1)), play(placed_env, sac)
-    free_actions = jax.vmap(lambda obs: sac.act(agent, obs, None, deterministic=True))(free["obs"])  # [T, E, 4]
     cube0, cube1 = placed_at_end(free)[:, :2].mean(0)
     return {
         "policy": str(checkpoint),
@@ -324,7 +328,7 @@ def probe(checkpoint: pathlib.Path, args: Args) -> dict:
         "free_table_goal_failures": table_goal_failures(free),
         "free_failure_modes": failure_modes_by_goal(free),
         "free_off_table": off_table_crossings(free, env.dt),
-        "free_frozen": frozen_failures(free, np.asarray(free_actions), env.mj_model.actuator_ctrlrange),
+        "free_frozen": frozen_failures(free, policy_actions(sac, agent, free), env.mj_model.actuator_ctrlrange),
         "cube1_hidden": cube0_placed_summary(hidden),
         # cubes at their goals after the first step: 1 if the placed start took
         "placed_starts": {**summarize(from_placed), "placed_after_first_step": float(from_placed["placed"][0].mean())},

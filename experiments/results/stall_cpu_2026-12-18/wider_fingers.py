@@ -10,13 +10,12 @@ import json
 import pathlib
 import sys
 
-import jax
-import numpy as np
 import tyro
 
 sys.path.insert(0, str(pathlib.Path(__file__).parents[2]))  # experiments/, for two_cube_probe
 import two_cube_probe  # noqa: E402
 
+from stackjax.env.stack import StackEnv  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
@@ -36,10 +35,10 @@ def main(args: Args) -> None:
     for finger_open in args.finger_open:
         env = policy_env(sac, trained, "pick_and_place", 2, args.episodes)
         physics = dataclasses.replace(env.config.physics, finger_open=finger_open)
-        env = type(env)(dataclasses.replace(env.config, physics=physics), args.episodes)
+        env = StackEnv(dataclasses.replace(env.config, physics=physics), args.episodes)
         free = run_episodes(env, sac, agent, args.episodes, args.seed, record=True)
-        actions = jax.vmap(lambda obs: sac.act(agent, obs, None, deterministic=True))(free["obs"])
-        frozen = two_cube_probe.frozen_failures(free, np.asarray(actions), env.mj_model.actuator_ctrlrange)
+        actions = two_cube_probe.policy_actions(sac, agent, free)
+        frozen = two_cube_probe.frozen_failures(free, actions, env.mj_model.actuator_ctrlrange)
         rows.append({"finger_open": finger_open, **summarize(free), "frozen": frozen})
         print(json.dumps(rows[-1]), flush=True)
     if args.out is not None:
