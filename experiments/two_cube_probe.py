@@ -259,6 +259,19 @@ def off_table_crossings(result: dict, dt: float) -> dict:
     }
 
 
+def is_frozen(grip: np.ndarray) -> np.ndarray:
+    """Whether the grip site [S, ...] of each episode's last FROZEN_STEPS steps stays within
+    FROZEN_SPAN of its mean position [...]."""
+    tail = grip[-FROZEN_STEPS:]
+    return np.linalg.norm(tail - tail.mean(0), axis=-1).max(0) < FROZEN_SPAN
+
+
+def near_bounds(grip: np.ndarray, ctrl_range: np.ndarray) -> np.ndarray:
+    """Whether the grip site [..., 3] lies within FROZEN_SPAN of each servo's low and high
+    bound (`ctrl_range` [5, 2], the grip site's x, y and z first) [..., 3, 2]."""
+    return np.abs(grip[..., None] - ctrl_range[:3]) < FROZEN_SPAN
+
+
 def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -> dict:
     """Of the failed episodes of a recorded evaluation, the share whose gripper is frozen:
     it stays within FROZEN_SPAN of its mean position over the last FROZEN_STEPS steps.
@@ -278,7 +291,7 @@ def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -
         return {}
     robot = np.asarray(result["obs"].robot)[-FROZEN_STEPS:, failed]  # [S, F, 10]
     grip = robot[..., :3]  # [S, F, 3]
-    frozen = np.linalg.norm(grip - grip.mean(0), axis=-1).max(0) < FROZEN_SPAN  # [F]
+    frozen = is_frozen(grip)  # [F]
     summary = {"failures": int(failed.sum()), "frozen_share": float(frozen.mean())}
     if not frozen.any():
         return summary
@@ -292,7 +305,7 @@ def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -
     on_cube = (fingers > BLOCK_HALF + GRIP_SLACK) & (np.linalg.norm(offset[:, :2], axis=-1) < finger_open)
     on_cube &= -offset[:, 2] > BLOCK_HALF
     holding = (np.abs(fingers - BLOCK_HALF) < GRIP_SLACK) & (np.linalg.norm(offset, axis=-1) < 2 * BLOCK_HALF)
-    at_bound = np.any(np.abs(grip[-1, :, :, None] - ctrl_range[:3]) < FROZEN_SPAN, axis=(-2, -1))  # [F]
+    at_bound = near_bounds(grip[-1], ctrl_range).any(axis=(-2, -1))  # [F]
     summary |= {
         "frozen_on_cube_share": float(on_cube[frozen].mean()),
         "frozen_holding_share": float(holding[frozen].mean()),

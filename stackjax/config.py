@@ -149,6 +149,9 @@ class EnvConfig:
     min_active_blocks: int | None = None
     """If set, each episode draws its number of active cubes uniformly from
     [min_active_blocks, num_blocks] and parks the rest off the table (uniform curriculum)."""
+    rehearsal_task: Task | None = None
+    """If set, half the episodes draw their goals and cubes' starts from this task instead
+    (a curriculum stage rehearsing the previous stage's task with as many cubes)."""
     impl: Impl = "jax"
     """MJX implementation: jax (CPU and GPU) or warp (GPU, needs the mujoco-mjx[warp] extra)."""
     starts: StartConfig = StartConfig()
@@ -167,12 +170,15 @@ class EnvConfig:
         require_in_range("num_blocks", self.num_blocks, MIN_BLOCKS, MAX_BLOCKS)
         require_in_range("max_blocks", self.padded_blocks, self.num_blocks, MAX_BLOCKS)
         require_in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
-        need = TASK_MIN_BLOCKS[self.task]
-        if self.fewest_active < need:
-            raise ValueError(
-                f"task {self.task} needs at least {need} blocks per episode; "
-                f"got {self.fewest_active} (allowed: {need}-{MAX_BLOCKS})"
-            )
+        if self.rehearsal_task is not None:
+            require_one_of("rehearsal_task", self.rehearsal_task, TASKS)
+        for task in {self.task, self.rehearsal_task} - {None}:
+            need = TASK_MIN_BLOCKS[task]
+            if self.fewest_active < need:
+                raise ValueError(
+                    f"task {task} needs at least {need} blocks per episode; "
+                    f"got {self.fewest_active} (allowed: {need}-{MAX_BLOCKS})"
+                )
 
     @property
     def padded_blocks(self) -> int:
@@ -363,10 +369,11 @@ class TrainConfig:
     not beaten its best success by 0.05: the paper switched stages by hand "when the
     policy begins to converge" (None: only --advance-threshold ends a stage)."""
     rehearse_previous: bool = False
-    """Sequential curriculum: every stage that adds a cube also trains on episodes with
-    the previous stage's cubes (each episode draws its count uniformly from the two), so
-    the old skill is rehearsed while the new cube is learnt; evaluation keeps the
-    stage's own count."""
+    """Sequential curriculum: every stage also trains on episodes of the previous stage,
+    so the old skill is rehearsed while the new one is learnt: a stage that adds a cube
+    draws each episode's count uniformly from the two, and tower 2 (as many cubes as
+    pick-and-place 2) draws half its episodes' goals from pick-and-place. Evaluation
+    keeps the stage's own task and count."""
     critic_warmup_steps: int = 0
     """Env steps at the start of every stage after the first in which only the critics
     learn: the actor and the entropy temperature keep the previous stage's weights while

@@ -24,7 +24,8 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     """sequential: pick-and-place 1 block (after a stage per `air_heights`, whose air
     goals rise at most that high), 2 blocks, then towers of 2..N (with
     `rehearse_previous`, a stage that adds a cube trains on episodes of the previous
-    stage's count or its own, half and half);
+    stage's count or its own, and tower 2 on goals of pick-and-place 2 or its own, half
+    and half);
     uniform: towers whose episodes draw 1..N active cubes, evaluated on tower N;
     direct: tower N from scratch."""
     n = config.blocks
@@ -45,9 +46,13 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     stages = [*lower, stage("pick_and_place-1", env("pick_and_place", 1))]
 
     def add(name, base):
-        previous = stages[-1].env.num_blocks
-        rehearse = config.rehearse_previous and previous < base.num_blocks
-        stages.append(stage(name, base, **({"min_active_blocks": previous} if rehearse else {})))
+        previous = stages[-1].eval_env
+        rehearsal = {}
+        if config.rehearse_previous and previous.num_blocks < base.num_blocks:
+            rehearsal = {"min_active_blocks": previous.num_blocks}
+        elif config.rehearse_previous and previous.task != base.task:
+            rehearsal = {"rehearsal_task": previous.task}
+        stages.append(stage(name, base, **rehearsal))
 
     if n >= 2:
         add("pick_and_place-2", env("pick_and_place", 2))

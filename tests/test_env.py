@@ -316,6 +316,34 @@ def test_placed_start_puts_all_but_the_highest_goal_cube_at_their_goals_and_they
     np.testing.assert_array_equal(placed, at_goal)
 
 
+def test_rehearsal_task_draws_half_the_episodes_goals_and_starts_from_it():
+    keys = jax.random.split(jax.random.key(16), 256)
+    reset = lambda config: jax.vmap(StackEnv(config).reset)(keys)
+    plain = reset(EnvConfig(task="tower", num_blocks=2))
+    mixed = reset(EnvConfig(task="tower", num_blocks=2, rehearsal_task="pick_and_place"))
+    goals = np.asarray(mixed.obs.goal)[:, :2]  # [256, 2, 3]
+    # A tower's goal 1 stands on goal 0; pick-and-place's two goals are apart.
+    tower = np.linalg.norm(goals[:, 1] - goals[:, 0] - [0, 0, 2 * scene.BLOCK_HALF], axis=-1) < 1e-6  # [256]
+    assert np.all(
+        np.linalg.norm(np.asarray(plain.obs.goal)[:, 1, :2] - np.asarray(plain.obs.goal)[:, 0, :2], axis=-1) < 1e-6
+    )
+    assert 0.4 < tower.mean() < 0.6
+    assert np.all(np.linalg.norm(goals[~tower, 1, :2] - goals[~tower, 0, :2], axis=-1) > 2 * scene.BLOCK_HALF)
+    # Every episode's cubes start on the table, apart from the goals on the table.
+    cubes = np.asarray(mixed.obs.block_pos)[:, :2]  # [256, 2, 3]
+    np.testing.assert_allclose(cubes[..., 2], scene.BLOCK_HALF, atol=1e-6)
+    apart = np.linalg.norm(cubes[:, :, None, :2] - goals[:, None, :, :2], axis=-1) > 2 * scene.BLOCK_HALF  # [256, 2, 2]
+    on_table = np.abs(goals[..., 2] - scene.BLOCK_HALF) < 1e-6  # [256, 2]
+    assert np.all(apart | ~on_table[:, None, :])
+
+
+def test_bad_rehearsal_task_is_refused():
+    with pytest.raises(ValueError, match="rehearsal_task"):
+        EnvConfig(task="tower", num_blocks=2, rehearsal_task="stack")
+    with pytest.raises(ValueError, match="task pyramid needs at least"):
+        EnvConfig(task="tower", num_blocks=2, rehearsal_task="pyramid")
+
+
 def test_placed_starts_place_only_active_cubes_and_leave_the_parked_ones():
     config = EnvConfig(task="tower", num_blocks=4, min_active_blocks=1, starts=StartConfig(placed_start_prob=1.0))
     state = jax.vmap(StackEnv(config).reset)(jax.random.split(jax.random.key(15), 64))

@@ -240,7 +240,7 @@ def test_air_heights_add_lower_pick_and_place_stages_first():
     assert all(s.env.air_height == s.eval_env.air_height for s in stages)
 
 
-def test_rehearse_previous_trains_each_new_cube_beside_the_previous_count():
+def test_rehearse_previous_trains_each_stage_beside_the_previous_one():
     stages = make_stages(TrainConfig(blocks=4, air_heights=(0.1,), rehearse_previous=True))
     assert [s.name for s in stages] == [
         "pick_and_place-1-air0.1", "pick_and_place-1", "pick_and_place-2", "tower-2", "tower-3", "tower-4",
@@ -248,7 +248,11 @@ def test_rehearse_previous_trains_each_new_cube_beside_the_previous_count():
     # training draws [fewest, num_blocks] active cubes; evaluation always the stage's own count
     assert [(s.env.fewest_active, s.env.num_blocks) for s in stages] == [(1, 1), (1, 1), (1, 2), (2, 2), (2, 3), (3, 4)]
     assert all(s.eval_env.fewest_active == s.eval_env.num_blocks for s in stages)
-    assert all(s.env == s.eval_env for s in stages if s.env.fewest_active == s.env.num_blocks)  # one compiled env
+    # tower 2 has as many cubes as pick-and-place 2: half its goals are pick-and-place's
+    assert [s.env.rehearsal_task for s in stages] == [None, None, None, "pick_and_place", None, None]
+    assert all(s.eval_env.rehearsal_task is None for s in stages)
+    single = [s for s in stages if s.env.fewest_active == s.env.num_blocks and s.env.rehearsal_task is None]
+    assert all(s.env == s.eval_env for s in single)  # one compiled env
     plain = make_stages(TrainConfig(blocks=4, air_heights=(0.1,)))
     assert all(s.env == s.eval_env for s in plain)
 

@@ -133,7 +133,8 @@ class StackEnv:
     # -- episode start ---------------------------------------------------------------
 
     def reset(self, key: jax.Array) -> State:
-        """A new episode: goals from the task's distribution, cubes on the table; with
+        """A new episode: goals from the task's distribution (or, half the time, from
+        `config.rehearsal_task`'s), cubes on the table; with
         probability `config.starts.grasp_start_prob`, one active cube starts in the closed
         fingers, lifted by U(0, `grasp_start_height`); with `pregrasp_start_prob`, between
         the open fingers on the table; with `placed_start_prob`, all active cubes but the
@@ -142,8 +143,13 @@ class StackEnv:
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
-        goal = goal_lib.sample_goals(self.config.task, key_goal, num_active, n, self.config.air_height)  # [N, 3]
-        start = goal_lib.sample_block_positions(key_blocks, self.config.task, goal, num_active, n)
+        goal, start = self._sample_task(self.config.task, key_goal, key_blocks, num_active)  # [N, 3] each
+        if self.config.rehearsal_task is not None:  # static, as below
+            key, key_rehearse, key_old_goal, key_old_blocks = jax.random.split(key, 4)
+            task = self.config.rehearsal_task
+            old_goal, old_start = self._sample_task(task, key_old_goal, key_old_blocks, num_active)
+            rehearse = jax.random.uniform(key_rehearse) < 0.5
+            goal, start = jnp.where(rehearse, old_goal, goal), jnp.where(rehearse, old_start, start)
         active = jnp.arange(n) < num_active
         block_pos = jnp.where(active[:, None], start, self._parked)  # [N, 3]
         gripper = jnp.asarray(scene.GRIPPER_START, jnp.float32)
@@ -197,6 +203,12 @@ class StackEnv:
             step_count=jnp.array(0, jnp.int32),
             key=key,
         )
+
+    def _sample_task(self, task: str, key_goal: jax.Array, key_blocks: jax.Array, num_active: jax.Array):
+        """Goals and the cubes' starts [N, 3] of an episode of `task`."""
+        n = self.num_blocks
+        goal = goal_lib.sample_goals(task, key_goal, num_active, n, self.config.air_height)
+        return goal, goal_lib.sample_block_positions(key_blocks, task, goal, num_active, n)
 
     def with_tower(self, state: State, xy: tuple[float, float]) -> State:
         """`state` (batched or not) with every cube moved into one upright tower at `xy`,
