@@ -272,6 +272,13 @@ def near_bounds(grip: np.ndarray, ctrl_range: np.ndarray) -> np.ndarray:
     return np.abs(grip[..., None] - ctrl_range[:3]) < FROZEN_SPAN
 
 
+def holds_cube(fingers: np.ndarray, distance: np.ndarray) -> np.ndarray:
+    """Whether fingers at openings `fingers` (m, the less open one) are closed on a cube
+    whose centre lies `distance` (m) from the grip site: within GRIP_SLACK of its
+    half-width, the cube within 2 BLOCK_HALF."""
+    return (np.abs(fingers - BLOCK_HALF) < GRIP_SLACK) & (distance < 2 * BLOCK_HALF)
+
+
 def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -> dict:
     """Of the failed episodes of a recorded evaluation, the share whose gripper is frozen:
     it stays within FROZEN_SPAN of its mean position over the last FROZEN_STEPS steps.
@@ -304,7 +311,7 @@ def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -
     finger_open = ctrl_range[3, 1]
     on_cube = (fingers > BLOCK_HALF + GRIP_SLACK) & (np.linalg.norm(offset[:, :2], axis=-1) < finger_open)
     on_cube &= -offset[:, 2] > BLOCK_HALF
-    holding = (np.abs(fingers - BLOCK_HALF) < GRIP_SLACK) & (np.linalg.norm(offset, axis=-1) < 2 * BLOCK_HALF)
+    holding = holds_cube(fingers, np.linalg.norm(offset, axis=-1))
     at_bound = near_bounds(grip[-1], ctrl_range).any(axis=(-2, -1))  # [F]
     summary |= {
         "frozen_on_cube_share": float(on_cube[frozen].mean()),

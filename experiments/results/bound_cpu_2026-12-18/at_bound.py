@@ -18,9 +18,9 @@ import numpy as np
 import tyro
 
 sys.path.insert(0, str(pathlib.Path(__file__).parents[2]))  # experiments/, for two_cube_probe
-from two_cube_probe import GRIP_SLACK, is_frozen, near_bounds  # noqa: E402
+from two_cube_probe import holds_cube, is_frozen, near_bounds  # noqa: E402
 
-from stackjax.env.scene import BLOCK_HALF, off_table  # noqa: E402
+from stackjax.env.scene import off_table  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize  # noqa: E402
 from stackjax.failures import episode_modes  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
@@ -64,9 +64,7 @@ def bound_episodes(result: dict, ctrl_range: np.ndarray) -> list[dict]:
         k = int(masks[e].sum())
         cubes = block_pos[start, e, :k]  # [K, 3] at the stay's start
         nearest = int(np.argmin(np.linalg.norm(cubes - grip[start, e], axis=-1)))
-        held = abs(fingers[start, e] - BLOCK_HALF) < GRIP_SLACK and (
-            np.linalg.norm(cubes[nearest] - grip[start, e]) < 2 * BLOCK_HALF
-        )
+        held = holds_cube(fingers[start, e], np.linalg.norm(cubes[nearest] - grip[start, e]))
         before = grip[max(0, start - BEFORE) : start + 1, e]  # [B, 3]
         fell = np.asarray(off_table(block_pos[-1, e, :k, None], masks[e, :k, None]))  # [K]
         fallen_xy = np.linalg.norm(block_pos[-1, e, :k, :2] - grip[-1, e, :2], axis=-1)[fell]
