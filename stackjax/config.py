@@ -172,13 +172,14 @@ class EnvConfig:
         require_in_range("min_active_blocks", self.fewest_active, 1, self.num_blocks)
         if self.rehearsal_task is not None:
             require_one_of("rehearsal_task", self.rehearsal_task, TASKS)
-        for task in {self.task, self.rehearsal_task} - {None}:
-            need = TASK_MIN_BLOCKS[task]
-            if self.fewest_active < need:
-                raise ValueError(
-                    f"task {task} needs at least {need} blocks per episode; "
-                    f"got {self.fewest_active} (allowed: {need}-{MAX_BLOCKS})"
-                )
+        # of task and rehearsal_task, the one that needs more blocks (task on a tie)
+        task = max((t for t in (self.task, self.rehearsal_task) if t is not None), key=TASK_MIN_BLOCKS.get)
+        need = TASK_MIN_BLOCKS[task]
+        if self.fewest_active < need:
+            raise ValueError(
+                f"task {task} needs at least {need} blocks per episode; "
+                f"got {self.fewest_active} (allowed: {need}-{MAX_BLOCKS})"
+            )
 
     @property
     def padded_blocks(self) -> int:

@@ -21,6 +21,7 @@ import sys
 import time
 import warnings
 from collections.abc import Callable
+from typing import Literal
 
 import jax
 import numpy as np
@@ -37,6 +38,7 @@ from stackjax.provenance import device_name, utc_now, versions
 
 VIDEO_FPS = 25  # one frame per 0.04 s control step: real time
 VIDEO_OF = ("first", "failed", *MODES)  # which episode --video shows
+VideoOf = Literal[VIDEO_OF]  # tyro lists and checks the choices
 
 
 def make_evaluator(
@@ -257,10 +259,9 @@ class EvalArgs:
     """Print one JSON object instead of a sentence."""
     video: pathlib.Path | None = None
     """Also render one episode offscreen to this mp4 file."""
-    video_of: str = "first"
-    """Which episode --video shows: first, failed (the first failed one) or the first of
-    a failure mode of stackjax.failures (off_table_after_stacking,
-    off_table_during_stacking, no_time_after_topple, oscillation_without_progress, other)."""
+    video_of: VideoOf = "first"
+    """Which episode --video shows: the first, the first failed one or the first of a
+    failure mode of stackjax.failures."""
     impl: Impl = "jax"
     """MJX implementation: jax or warp."""
 
@@ -273,7 +274,6 @@ def _check(args: EvalArgs) -> None:
     require_positive(args, "episodes")
     if args.video is not None and args.video.suffix != ".mp4":
         raise ValueError(f"video must be an .mp4 file; got {args.video}")
-    require_one_of("video_of", args.video_of, VIDEO_OF)
     if args.video_of != "first" and args.video is None:
         raise ValueError("video_of: needs --video")
 

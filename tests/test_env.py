@@ -342,6 +342,9 @@ def test_bad_rehearsal_task_is_refused():
         EnvConfig(task="tower", num_blocks=2, rehearsal_task="stack")
     with pytest.raises(ValueError, match="task pyramid needs at least"):
         EnvConfig(task="tower", num_blocks=2, rehearsal_task="pyramid")
+    # both tasks short of blocks: the one needing more is named, the own task on a tie
+    with pytest.raises(ValueError, match="task multi_tower needs at least 3"):
+        EnvConfig(task="multi_tower", num_blocks=4, min_active_blocks=2, rehearsal_task="pyramid")
 
 
 def test_placed_starts_place_only_active_cubes_and_leave_the_parked_ones():

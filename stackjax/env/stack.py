@@ -118,7 +118,7 @@ class StackEnv:
         """Warp only: [contacts in use / pool size, largest constraint rows of a world /
         rows per world] of a batched `data`; a value of 1 means the pool overflowed and
         `num_worlds` or `scene.max_contacts` must grow."""
-        pool = data._impl  # the warp implementation's own arrays
+        pool = data._impl  # the warp arrays; MJX 3.17 names `data._impl.<field>` as the way to them
         return jnp.stack([pool.nacon[0] / pool.naconmax, jnp.max(pool.nefc) / pool.njmax]).astype(jnp.float32)
 
     @property
