@@ -49,12 +49,19 @@ class StartConfig:
     placement is asked for, among placed cubes to leave alone. A single cube gives the
     attention nothing to choose from, so this trains it before there are two cubes to
     place. Drawn on its own; a held or pre-grasp start then takes the unplaced cube."""
+    placed_start_partial: bool = False
+    """Placed starts put a uniform 1..(active cubes - 1) of the cubes with the lowest goals
+    at their goals, instead of all but the highest: a tower of 3 then also starts from its
+    base alone, so the middle placements are asked for, not only the last. A held or
+    pre-grasp start then takes the cube with the lowest goal left."""
 
     def __post_init__(self):
         prob, pregrasp_prob, height = self.grasp_start_prob, self.pregrasp_start_prob, self.grasp_start_height
         require_probability("grasp_start_prob", prob)
         require_probability("pregrasp_start_prob", pregrasp_prob)
         require_probability("placed_start_prob", self.placed_start_prob)
+        if self.placed_start_partial and self.placed_start_prob == 0:
+            raise ValueError("placed_start_partial changes the placed starts: set --placed-start-prob above 0 too")
         if prob + pregrasp_prob > 1.0:
             raise ValueError(
                 f"grasp_start_prob + --pregrasp-start-prob must be at most 1; got {prob} + {pregrasp_prob}"

@@ -373,6 +373,36 @@ def test_placed_starts_take_their_share_and_hand_the_unplaced_cube_to_held_start
     assert set(held[~placed].tolist()) == {0, 1, 2}
 
 
+@pytest.mark.parametrize(("task", "blocks", "fewest"), [("tower", 4, 1), ("pyramid", 3, 3)])
+def test_partial_placed_starts_place_the_lowest_goals_and_hand_the_next_cube_to_held_starts(task, blocks, fewest):
+    starts = StartConfig(placed_start_prob=1.0, placed_start_partial=True, grasp_start_prob=1.0)
+    config = EnvConfig(task=task, num_blocks=blocks, min_active_blocks=fewest, starts=starts)
+    state = jax.vmap(StackEnv(config).reset)(jax.random.split(jax.random.key(17), 128))
+    mask = np.asarray(state.obs.mask)[:, :blocks]  # [E, N]
+    blocks_at, goals = np.asarray(state.obs.block_pos)[:, :blocks], np.asarray(state.obs.goal)[:, :blocks]
+    at_goal = (np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6) & mask  # [E, N]
+    count, active = at_goal.sum(1), mask.sum(1)
+    np.testing.assert_array_equal(count[active == 1], 0)  # a single cube: nothing placed
+    many = active > 1
+    assert (count[many] >= 1).all() and (count[many] <= active[many] - 1).all()
+    assert set(count[active == blocks].tolist()) == set(range(1, blocks))  # every partial tower occurs
+    # The placed cubes' goals lie no higher than any other active cube's.
+    height = np.where(mask, goals[..., 2], np.inf)
+    highest_placed = np.where(at_goal, height, -np.inf).max(1)
+    lowest_left = np.where(at_goal | ~mask, np.inf, height).min(1)
+    assert (highest_placed[many] <= lowest_left[many] + 1e-6).all()
+    # The held cube is one with the lowest goal left; the others wait on the table.
+    held = np.argmin(np.linalg.norm(blocks_at - np.asarray(state.obs.gripper_pos)[:, None], axis=-1), axis=1)
+    np.testing.assert_allclose(height[np.arange(128), held], lowest_left, atol=1e-6)
+    waiting = mask & ~at_goal & (np.arange(blocks) != held[:, None])
+    np.testing.assert_allclose(blocks_at[waiting][:, 2], scene.BLOCK_HALF, atol=1e-6)
+
+
+def test_partial_placed_starts_need_placed_starts():
+    with pytest.raises(ValueError, match=r"^placed_start_partial changes the placed starts: set --placed-start-prob"):
+        StartConfig(placed_start_partial=True)
+
+
 @pytest.mark.parametrize(
     ("prob", "height", "pregrasp", "message"),
     [

@@ -139,7 +139,7 @@ class StackEnv:
         fingers, lifted by U(0, `grasp_start_height`); with `pregrasp_start_prob`, between
         the open fingers on the table; with `placed_start_prob`, all active cubes but the
         one with the highest goal at their goals (that one is then the held or pre-grasp
-        cube)."""
+        cube), or with `placed_start_partial` those with the 1..active-1 lowest goals."""
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
@@ -157,10 +157,16 @@ class StackEnv:
         starts = self.config.starts
         held_prob, pregrasp_prob = starts.grasp_start_prob, starts.pregrasp_start_prob
         if starts.placed_start_prob > 0:  # static, as below
-            key, key_placed, key_free = jax.random.split(key, 3)
+            key, key_placed, key_rank = jax.random.split(key, 3)
             placed = jax.random.uniform(key_placed) < starts.placed_start_prob
-            free = _highest_goal(key_free, goal, active)  # every goal but its own is supported without it
-            at_goal = placed & active & (jnp.arange(n) != free)  # [N]
+            rank = _goal_rank(key_rank, goal, active)  # [N]: the lowest goals are supported without the rest
+            count = num_active - 1
+            if starts.placed_start_partial:  # static, as below
+                key, key_count = jax.random.split(key)
+                count = jax.random.randint(key_count, (), 1, jnp.maximum(num_active, 2))  # 1..active-1
+                count = jnp.minimum(count, num_active - 1)  # a single cube: none placed
+            at_goal = placed & (rank < count)  # [N]; parked cubes rank last
+            free = jnp.argmax(rank == count)  # the next cube to place
             block_pos = jnp.where(at_goal[:, None], goal, block_pos)
             # A standing tower may reach the gripper's start: the hand starts above it.
             top = jnp.max(jnp.where(at_goal, goal[:, 2], 0.0))
@@ -327,10 +333,12 @@ def require_impl(impl: str) -> None:
             raise ValueError("impl 'warp' needs warp-lang: pip install 'stackjax[warp]'") from None
 
 
-def _highest_goal(key: jax.Array, goal: jax.Array, active: jax.Array) -> jax.Array:
-    """Index of the active cube whose goal [N, 3] is highest, ties broken at random []."""
+def _goal_rank(key: jax.Array, goal: jax.Array, active: jax.Array) -> jax.Array:
+    """Rank [N] of each cube's goal [N, 3] by height, lowest 0, ties broken at random;
+    inactive cubes rank after every active one."""
     tie_break = jax.random.uniform(key, active.shape, maxval=1e-4)  # well under a level (LEVEL)
-    return jnp.argmax(jnp.where(active, goal[:, 2] + tie_break, -jnp.inf))
+    height = jnp.where(active, goal[:, 2] + tie_break, jnp.inf)
+    return jnp.argsort(jnp.argsort(height)).astype(jnp.int32)
 
 
 def count_placed(obs: Observation) -> jax.Array:
