@@ -127,7 +127,7 @@ def main(args: Args) -> None:
         "reach": ctrl_range[:3].tolist(),
         **summarize(free),
         # where a finished episode leaves the gripper: the +1 for a gripper away from every goal
-        "successes_ending_at_bound_share": float(ends_at_bound[success].mean()),
+        "successes_ending_at_bound_share": float(ends_at_bound[success].mean()) if success.any() else None,
         "at_bound": tally(rows),
         "rows": rows,
     }
