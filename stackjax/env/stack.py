@@ -163,8 +163,8 @@ class StackEnv:
             count = num_active - 1
             if starts.placed_start_partial:  # static, as below
                 key, key_count = jax.random.split(key)
-                count = jax.random.randint(key_count, (), 1, jnp.maximum(num_active, 2))  # 1..active-1
-                count = jnp.minimum(count, num_active - 1)  # a single cube: none placed
+                # 1..active-1; a single cube: none placed (randint gives its minval when maxval <= minval)
+                count = jnp.minimum(jax.random.randint(key_count, (), 1, num_active), num_active - 1)
             at_goal = placed & (rank < count)  # [N]; parked cubes rank last
             free = jnp.argmax(rank == count)  # the next cube to place
             block_pos = jnp.where(at_goal[:, None], goal, block_pos)
