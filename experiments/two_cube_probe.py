@@ -84,8 +84,10 @@ class HidingPolicy:
     sac: SAC
     slot: int
 
-    def act(self, agent: SACState, obs: Observation, key: jax.Array, deterministic: bool = True) -> jax.Array:
-        return self.sac.act(agent, hide_block(obs, self.slot), key, deterministic=deterministic)
+    def act(
+        self, agent: SACState, obs: Observation, key: jax.Array, deterministic: bool = True, evaluation: bool = True
+    ) -> jax.Array:
+        return self.sac.act(agent, hide_block(obs, self.slot), key, deterministic, evaluation)
 
 
 def placed_at_end(result: dict) -> np.ndarray:
@@ -326,8 +328,9 @@ def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -
 
 
 def policy_actions(sac: SAC, agent: SACState, result: dict) -> np.ndarray:
-    """The deterministic policy's actions [T, E, 4] at every recorded observation."""
-    return np.asarray(jax.vmap(lambda obs: sac.act(agent, obs, None, deterministic=True))(result["obs"]))
+    """The evaluated deterministic policy's actions [T, E, 4] at every recorded observation."""
+    act = lambda obs: sac.act(agent, obs, None, deterministic=True, evaluation=True)
+    return np.asarray(jax.vmap(act)(result["obs"]))
 
 
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:

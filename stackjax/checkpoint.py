@@ -1,7 +1,8 @@
 """Checkpoints of the learner with orbax-checkpoint's `CheckpointManager`.
 
 A checkpoint holds what training needs to go on: the agent (`SACState`: parameters,
-target critics, optimiser states, alpha, normaliser statistics), the training PRNG
+the averaged actor evaluation plays, target critics, optimiser states, alpha,
+normaliser statistics), the training PRNG
 key and host-side progress as JSON (stage, env-step counters, wall-clock, config).
 The replay buffer and the envs' states are not saved: a resumed stage starts new
 episodes and refills its buffer (at 6 blocks a full buffer is gigabytes, and the
@@ -15,12 +16,16 @@ renamed when complete, so a process killed mid-save leaves no half-written step
 
 from __future__ import annotations
 
+import dataclasses
 import pathlib
 
 import jax
+import jax.numpy as jnp
 import orbax.checkpoint as ocp
 
 from stackjax.agent.sac import SACState, params_finite
+
+LEGACY_FIELD = "eval_actor_params"  # the agent field that checkpoints before 2026-12-19 lack
 
 
 class Checkpointer:
@@ -32,7 +37,8 @@ class Checkpointer:
         # Only the training process cleans up a crashed save's leftovers: a reader
         # (evaluate, a test) must not delete the temporary directory of a save in flight.
         options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True, cleanup_tmp_directories=writer)
-        self._manager = ocp.CheckpointManager(self.directory, options=options)
+        handlers = {"state": ocp.StandardCheckpointHandler(), "meta": ocp.JsonCheckpointHandler()}
+        self._manager = ocp.CheckpointManager(self.directory, options=options, item_handlers=handlers)
 
     def latest_step(self) -> int | None:
         return self._manager.latest_step()
@@ -49,13 +55,21 @@ class Checkpointer:
         step = self.latest_step() if step is None else step
         if step is None:
             raise FileNotFoundError(f"no checkpoint in {self.directory}")
+        # A checkpoint from before the evaluated actor existed starts it as the live actor.
+        fields = {field.name: getattr(template, field.name) for field in dataclasses.fields(template)}
+        legacy = LEGACY_FIELD not in self._manager.item_metadata(step)["state"]["agent"]
+        if legacy:
+            del fields[LEGACY_FIELD]
         abstract = jax.tree.map(
-            ocp.utils.to_shape_dtype_struct, {"agent": template, "key": jax.random.key_data(jax.random.key(0))}
+            ocp.utils.to_shape_dtype_struct, {"agent": fields, "key": jax.random.key_data(jax.random.key(0))}
         )
         args = ocp.args.Composite(state=ocp.args.StandardRestore(abstract), meta=ocp.args.JsonRestore())
         restored = self._manager.restore(step, args=args)
         state = restored["state"]
-        return state["agent"], jax.random.wrap_key_data(state["key"]), restored["meta"]
+        agent = state["agent"]
+        if legacy:
+            agent[LEGACY_FIELD] = jax.tree.map(jnp.copy, agent["actor_params"])
+        return SACState(**agent), jax.random.wrap_key_data(state["key"]), restored["meta"]
 
     def restore_newest_readable(self, template: SACState) -> tuple[SACState, jax.Array, dict, list[str]]:
         """(agent, key, meta, problems) of the newest checkpoint that restores with

@@ -251,6 +251,10 @@ class AgentConfig:
     """Discount factor."""
     tau: float = 0.001
     """Polyak averaging rate of the target critics (the authors' code: 0.001)."""
+    eval_actor_tau: float = 1.0
+    """Polyak rate, per update, of the averaged actor that evaluation plays (1: the live
+    actor; 0.001 averages over about 1,000 updates). Collection always samples the live
+    actor; the rate may change on --resume."""
     random_action_prob: float = 0.1
     """Probability of a uniform random action while collecting (epsilon exploration)."""
     log_std_min: float = -20.0
@@ -263,12 +267,13 @@ class AgentConfig:
     def __post_init__(self):
         require_one_of("arch", self.arch, ARCHS)
         require_positive(self, "mp_rounds", "embed_size", "head_size", "mlp_size", "learning_rate")
-        require_positive(self, "alpha_learning_rate", "init_alpha", "tau", "obs_clip")
+        require_positive(self, "alpha_learning_rate", "init_alpha", "tau", "eval_actor_tau", "obs_clip")
         if not 0.0 <= self.discount < 1.0:
             raise ValueError(f"discount must be in [0, 1); got {self.discount!r}")
         require_probability("random_action_prob", self.random_action_prob)
-        if not self.tau <= 1.0:
-            raise ValueError(f"tau must be in (0, 1]; got {self.tau!r}")
+        for name in ("tau", "eval_actor_tau"):
+            if not getattr(self, name) <= 1.0:
+                raise ValueError(f"{name} must be in (0, 1]; got {getattr(self, name)!r}")
 
 
 @dataclasses.dataclass(frozen=True)

@@ -56,8 +56,9 @@ def make_evaluator(
     observation before each step "obs" [T, E, ...] and its joint positions "qpos"
     [T, E, nq] (the start, then after steps 1 .. T - 1: step T auto-resets), the block
     positions after each step "block_pos" [T, E, K, 3], blocks placed "placed" [T, E],
-    "goals" [E, K, 3] and "masks" [E, K]. Stochastic evaluation samples the policy
-    without the epsilon-random actions of training."""
+    "goals" [E, K, 3] and "masks" [E, K]. The agent's evaluated actor
+    (`eval_actor_params`) plays; stochastic evaluation samples it without the
+    epsilon-random actions of training."""
     policy = sac if deterministic else dataclasses.replace(sac, config=_no_epsilon(sac.config))
 
     def evaluate(agent: SACState, key: jax.Array) -> dict:
@@ -65,7 +66,7 @@ def make_evaluator(
         state = jax.vmap(env.reset)(jax.random.split(key_reset, num_episodes))
 
         def body(state, key):
-            action = policy.act(agent, state.obs, key, deterministic=deterministic)
+            action = policy.act(agent, state.obs, key, deterministic=deterministic, evaluation=True)
             next_state = jax.vmap(env.step)(state, action)
             trajectory = (state.obs, state.data.qpos, next_state.final_obs.block_pos) if record else None
             return next_state, (next_state.success, count_placed(next_state.final_obs), trajectory)
@@ -255,6 +256,9 @@ class EvalArgs:
     """Random seed of the episodes."""
     stochastic: bool = False
     """Sample the policy instead of taking its mean action."""
+    live_actor: bool = False
+    """Play the live actor instead of the averaged one the run evaluated (they differ
+    only for runs trained with --eval-actor-tau below 1)."""
     json: bool = False
     """Print one JSON object instead of a sentence."""
     video: pathlib.Path | None = None
@@ -288,6 +292,8 @@ def main(argv: list[str] | None = None) -> None:
             check_renderer(env)
     except ValueError as error:
         exit_with_error(str(error), fields)
+    if args.live_actor:
+        agent = agent.replace(eval_actor_params=agent.actor_params)
     start = time.perf_counter()
     video = args.video is not None
     output = run_episodes(env, sac, agent, args.episodes, args.seed, not args.stochastic, record=video)
@@ -300,6 +306,7 @@ def main(argv: list[str] | None = None) -> None:
         "trained_blocks": trained["blocks"],
         "arch": sac.config.arch,
         "stochastic": args.stochastic,
+        "actor": "live" if args.live_actor or sac.config.eval_actor_tau == 1.0 else "averaged",
         "seed": args.seed,
         "wall_s": round(time.perf_counter() - start, 2),
         "device": device_name(),

@@ -17,6 +17,7 @@ import time
 import jax
 import jax.numpy as jnp
 import numpy as np
+import orbax.checkpoint as ocp
 import pytest
 
 from stackjax import evaluate as evaluate_lib
@@ -142,6 +143,28 @@ def test_corrupted_checkpoint_falls_back_to_the_previous_one(tmp_path, capsys):
             corrupt(step_dir)
     with pytest.raises(ValueError, match="no readable checkpoint in .*checkpoints"):
         train_lib.train(dataclasses.replace(config, resume=True, total_steps=5 * CHUNK), make_env=reach_envs)
+
+
+def test_checkpoints_keep_the_evaluated_actor_and_older_ones_start_it_as_the_live_actor(tmp_path):
+    sac = SAC(AgentConfig(mp_rounds=1, embed_size=16, head_size=16), SLOTS)
+    agent = sac.init(jax.random.key(0))
+    averaged = agent.replace(eval_actor_params=jax.tree.map(lambda x: x + 1.0, agent.actor_params))
+    key = jax.random.key(1)
+    new = Checkpointer(tmp_path / "new", writer=True)
+    new.save(10, averaged, key, {"config": {}})
+    restored, _, _ = new.restore(agent)
+    jax.tree.map(np.testing.assert_array_equal, restored.eval_actor_params, averaged.eval_actor_params)
+    # a checkpoint written before the field existed: the same layout without it
+    legacy_agent = {f.name: getattr(agent, f.name) for f in dataclasses.fields(agent) if f.name != "eval_actor_params"}
+    legacy = Checkpointer(tmp_path / "legacy", writer=True)
+    legacy._manager.save(10, args=ocp.args.Composite(
+        state=ocp.args.StandardSave({"agent": legacy_agent, "key": jax.random.key_data(key)}),
+        meta=ocp.args.JsonSave({"config": {}}),
+    ))  # fmt: skip
+    legacy._manager.wait_until_finished()
+    restored, _, _ = legacy.restore(averaged)
+    jax.tree.map(np.testing.assert_array_equal, restored.eval_actor_params, agent.actor_params)
+    jax.tree.map(np.testing.assert_array_equal, restored.actor_params, agent.actor_params)
 
 
 def test_blown_up_envs_are_reset_and_kept_out_of_the_buffer(env2, env2_steps):

@@ -74,6 +74,21 @@ def test_update_moves_targets_by_tau_and_is_finite():
     assert all(np.isfinite(v) for v in jax.tree.leaves(metrics))
 
 
+@pytest.mark.parametrize("eval_actor_tau", [1.0, 0.25])
+def test_evaluation_plays_the_polyak_average_of_the_live_actor(eval_actor_tau):
+    sac = SAC(AgentConfig(eval_actor_tau=eval_actor_tau, **SMALL), K)
+    state = sac.init(jax.random.key(0))
+    new, _ = jax.jit(sac.update)(state, batch(jax.random.key(1)), jax.random.key(2))
+    tau = eval_actor_tau
+    expected = jax.tree.map(lambda old, live: (1 - tau) * old + tau * live, state.eval_actor_params, new.actor_params)
+    jax.tree.map(lambda a, b: np.testing.assert_allclose(a, b, atol=1e-6), new.eval_actor_params, expected)
+    obs = random_obs(jax.random.key(3), K, 2, 16)
+    live = sac.act(new, obs, None, deterministic=True)
+    evaluated = sac.act(new, obs, None, deterministic=True, evaluation=True)
+    # at rate 1 the averaged actor is the live one, bit for bit
+    assert np.array_equal(np.asarray(live), np.asarray(evaluated)) == (tau == 1.0)
+
+
 def test_update_without_the_actor_trains_only_the_critics():
     sac = SAC(AgentConfig(**SMALL), K)
     state = sac.init(jax.random.key(0))

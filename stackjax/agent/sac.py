@@ -3,7 +3,9 @@
 ICRA 2020, https://arxiv.org/abs/1912.11032).
 
 Twin critics with Polyak-averaged targets, a tanh-Gaussian policy, automatic entropy
-tuning and epsilon-uniform exploration. Everything is a pure function of `SACState`;
+tuning and epsilon-uniform exploration. Evaluation may play a Polyak average of the
+actor (`eval_actor_tau`; the averaged iterate, as in Polyak & Juditsky 1992), which
+smooths the swings of the live actor's greedy policy between updates. Everything is a pure function of `SACState`;
 the normaliser's statistics live in it too, so they travel with the weights.
 
 With `axis_name` set, the methods run inside `shard_map` on each device's share of the
@@ -33,6 +35,7 @@ from stackjax.her import Transition
 @struct.dataclass
 class SACState:
     actor_params: dict
+    eval_actor_params: dict  # Polyak average of actor_params at eval_actor_tau: what evaluation plays
     critic_params: dict  # both critics, leading axis 2
     target_critic_params: dict
     log_alpha: jax.Array  # [] log of the entropy temperature
@@ -82,8 +85,9 @@ class SAC:
         log_alpha = jnp.log(jnp.asarray(self.config.init_alpha, jnp.float32))
         return SACState(
             actor_params=actor_params,
+            eval_actor_params=jax.tree.map(jnp.copy, actor_params),  # own buffers: donation-safe
             critic_params=critic_params,
-            target_critic_params=jax.tree.map(jnp.copy, critic_params),  # own buffers: donation-safe
+            target_critic_params=jax.tree.map(jnp.copy, critic_params),
             log_alpha=log_alpha,
             actor_opt_state=self._optimizer.init(actor_params),
             critic_opt_state=self._optimizer.init(critic_params),
@@ -99,17 +103,26 @@ class SAC:
         return state.replace(normalizer=update_normalizer(state.normalizer, obs, self.axis_name))
 
     def attention(self, state: SACState, obs: Observation) -> jax.Array:
-        """The ReNN policy's attention of every round [R, ..., K, K] on raw observations."""
-        return graph_outputs(self.networks.actor, state.actor_params, self.normalize(state, obs))[0]
+        """The evaluated ReNN policy's attention of every round [R, ..., K, K] on raw
+        observations."""
+        return graph_outputs(self.networks.actor, state.eval_actor_params, self.normalize(state, obs))[0]
 
     def _rows(self, draw, key: jax.Array, shape: tuple[int, ...]) -> jax.Array:
         return parallel.device_rows(draw, key, shape, self.axis_name)
 
-    def act(self, state: SACState, obs: Observation, key: jax.Array | None, deterministic: bool = False) -> jax.Array:
+    def act(
+        self,
+        state: SACState,
+        obs: Observation,
+        key: jax.Array | None,
+        deterministic: bool = False,
+        evaluation: bool = False,
+    ) -> jax.Array:
         """Actions [..., 4] for raw observations: the policy's mean if deterministic,
         else a policy sample replaced by a uniform random action with probability
-        `random_action_prob`."""
-        mean, log_std = self.networks.actor.apply(state.actor_params, self.normalize(state, obs))
+        `random_action_prob`. The live actor acts, or with `evaluation` the averaged one."""
+        params = state.eval_actor_params if evaluation else state.actor_params
+        mean, log_std = self.networks.actor.apply(params, self.normalize(state, obs))
         if deterministic:
             return jnp.tanh(mean)
         key_policy, key_uniform, key_coin = jax.random.split(key, 3)
@@ -123,9 +136,10 @@ class SAC:
         self, state: SACState, batch: Transition, key: jax.Array, train_actor: jax.Array | bool = True
     ) -> tuple[SACState, dict]:
         """One gradient step of both critics, the actor and the temperature, then the
-        Polyak update of the target critics. All gradients come from the same
-        parameters, through one backward pass of `losses.sac_loss`. With `train_actor`
-        false [] the actor and the temperature keep their weights and optimiser states."""
+        Polyak updates of the target critics and the evaluated actor. All gradients come
+        from the same parameters, through one backward pass of `losses.sac_loss`. With
+        `train_actor` false [] the actor and the temperature keep their weights and
+        optimiser states."""
         c = self.config
         obs, next_obs = self.normalize(state, batch.obs), self.normalize(state, batch.next_obs)
         key_next, key_now = jax.random.split(key)
@@ -165,6 +179,7 @@ class SAC:
         actor_params, actor_opt_state, log_alpha, alpha_opt_state = select(train_actor, new_policy, policy)
         new_state = state.replace(
             actor_params=actor_params,
+            eval_actor_params=optax.incremental_update(actor_params, state.eval_actor_params, c.eval_actor_tau),
             critic_params=critic_params,
             target_critic_params=optax.incremental_update(critic_params, state.target_critic_params, c.tau),
             log_alpha=log_alpha,
@@ -211,4 +226,5 @@ def _all_finite(tree) -> jax.Array:
 
 def params_finite(state: SACState) -> jax.Array:
     """Whether every network parameter and alpha is finite []."""
-    return _all_finite((state.actor_params, state.critic_params, state.target_critic_params, state.log_alpha))
+    networks = (state.actor_params, state.eval_actor_params, state.critic_params, state.target_critic_params)
+    return _all_finite((*networks, state.log_alpha))
