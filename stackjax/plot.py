@@ -43,6 +43,18 @@ def save_figure(fig, path: pathlib.Path, dpi: int = 120) -> None:
     plt.close(fig)
 
 
+def stage_switches(records: list[dict]) -> list[dict]:
+    """The stage records where the stage changes: a resume writes one for the stage it
+    goes on with, which is no switch."""
+    stage = records[0]["stage"] if records else 0
+    switches = []
+    for r in records:
+        if r["kind"] == "stage" and r["stage"] != stage:
+            switches.append(r)
+            stage = r["stage"]
+    return switches
+
+
 def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
     fig, (by_steps, by_time) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     rows = []
@@ -59,11 +71,10 @@ def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
         success = [r["eval/success_rate"] for r in evals]
         (line,) = by_steps.plot(steps, success, marker=".", label=pathlib.Path(run_dir).name)
         by_time.plot(minutes, success, marker=".", color=line.get_color())
-        for r in records:
-            if r["kind"] == "stage" and r["stage"] > 0:
-                by_steps.axvline(r["env_steps"], color=line.get_color(), alpha=0.25, lw=1)
-                by_time.axvline(r["wall_s"] / 60, color=line.get_color(), alpha=0.25, lw=1)
-                by_steps.annotate(r["stage_name"], (r["env_steps"], 1.01), fontsize=7, rotation=90, va="bottom")
+        for r in stage_switches(records):
+            by_steps.axvline(r["env_steps"], color=line.get_color(), alpha=0.25, lw=1)
+            by_time.axvline(r["wall_s"] / 60, color=line.get_color(), alpha=0.25, lw=1)
+            by_steps.annotate(r["stage_name"], (r["env_steps"], 1.01), fontsize=7, rotation=90, va="bottom")
     by_steps.set(xlabel="env steps", ylabel="evaluation success", ylim=(0, 1.05))
     by_time.set(xlabel="wall-clock (minutes)")
     for ax in (by_steps, by_time):

@@ -20,6 +20,7 @@ from stackjax.config import AgentConfig, PhysicsConfig
 from stackjax.evaluate import choose_episode, policy_env, summarize
 from stackjax.failures import MODES
 from stackjax.logger import read_metrics
+from stackjax.plot import stage_switches
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "JAX_PLATFORMS": "cpu", "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
@@ -94,6 +95,20 @@ def test_plot_draws_the_learning_curve(smoke_run, tmp_path):
         rows = list(csv.DictReader(file))
     assert [int(r["env_steps"]) for r in rows] == [r["env_steps"] for r in evals]
     assert [float(r["success_rate"]) for r in rows] == [r["eval/success_rate"] for r in evals]
+
+
+def test_plot_marks_stage_switches_and_not_resumes():
+    records = [
+        {"kind": "stage", "stage": 0, "env_steps": 0},
+        {"kind": "eval", "stage": 0, "env_steps": 100},
+        {"kind": "stage", "stage": 1, "env_steps": 200},  # the curriculum advances
+        {"kind": "stage", "stage": 1, "env_steps": 300},  # a resume in the same stage
+        {"kind": "stage", "stage": 2, "env_steps": 400},
+    ]
+    assert [r["env_steps"] for r in stage_switches(records)] == [200, 400]
+    # a cut-down metrics file starting mid-stage: its first resume is no switch either
+    assert [r["env_steps"] for r in stage_switches(records[3:])] == [400]
+    assert stage_switches([]) == []
 
 
 def test_summary_splits_success_by_whether_a_goal_is_lifted():
