@@ -37,6 +37,7 @@ from stackjax.provenance import stamp
 
 MEMORY_SHARE = 0.9  # of the card's memory, split evenly between the runs
 RESUME_FILES = ("metrics.jsonl", "config.json")  # copied with the checkpoints by --resume-from
+TRAIN_COMMAND = (sys.executable, "-m", "stackjax.train")  # each run's process, its flags after
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,7 +69,7 @@ def parse_run(run: str) -> tuple[str, list[str]]:
 
 def launch(name: str, flags: list[str], args: Args, count: int) -> subprocess.Popen:
     run_dir = args.out_dir / name
-    command = [sys.executable, "-m", "stackjax.train", *shlex.split(args.common), *flags]
+    command = [*TRAIN_COMMAND, *shlex.split(args.common), *flags]
     run_dir.mkdir(parents=True, exist_ok=True)
     if args.resume_from is not None:
         shutil.copytree(args.resume_from / "checkpoints", run_dir / "checkpoints")

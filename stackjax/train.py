@@ -561,7 +561,8 @@ def _check(config: TrainConfig) -> None:
         check_resumable(config, checkpointer.newest_readable_meta()["config"])
 
 
-def main(argv: list[str] | None = None) -> None:
+def main(argv: list[str] | None = None, make_env: Callable[[Stage], tuple[Any, Any]] | None = None) -> None:
+    """The command line; `make_env` as in `train` (tests train a toy env through it)."""
     parallel.initialize_distributed()  # multi-host runs only: JAX_COORDINATOR_ADDRESS
     config = parse_args(sys.argv[1:] if argv is None else argv)
     print(
@@ -571,7 +572,7 @@ def main(argv: list[str] | None = None) -> None:
         file=sys.stderr,
     )
     try:
-        summary = train(config)
+        summary = train(config, make_env)
     except TrainingDiverged as error:
         print(f"error: {error}", file=sys.stderr)
         raise SystemExit(1) from None

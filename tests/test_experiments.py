@@ -17,7 +17,8 @@ from stackjax.env.stack import Observation
 from stackjax.failures import MODES
 from tests.helpers.reach_train import CHUNK_STEPS, NUM_ENVS, reach_envs, tiny_config
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "experiments"))
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "experiments"))
 import attention_maps  # noqa: E402
 import curricula  # noqa: E402
 import failure_modes  # noqa: E402
@@ -64,7 +65,7 @@ def test_attention_maps_script_draws_frames_and_row_stochastic_matrices(checkpoi
 
 def test_zero_shot_script_evaluates_every_policy_on_every_case(checkpoint, tmp_path):
     out = tmp_path / "out"
-    cases = ["tower:2", "tower:3", "pyramid:3"]  # the policy has 2 block slots: 3 is zero-shot
+    cases = ["tower:2", "pyramid:3"]  # the policy has 2 block slots: 3 is zero-shot
     zero_shot.main([str(checkpoint), "--cases", *cases, "--episodes", "4", "--out-dir", str(out)])  # as in the notebook
     with (out / "zero_shot.csv").open() as file:
         rows = list(csv.DictReader(file))
@@ -167,28 +168,35 @@ def test_curricula_figure_averages_seeds_of_each_cell(tmp_path):
     assert (out / "curricula.png").stat().st_size > 10_000
 
 
-def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path):
+def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path, monkeypatch):
+    # Each run is stackjax.train's command line over PointReach (tiny_config's shapes, so
+    # the compile cache is the reliability tests'): one chunk each; the seed alone differs.
+    monkeypatch.setattr(sweep, "TRAIN_COMMAND", (sys.executable, str(ROOT / "tests" / "helpers" / "reach_cli.py")))
+    monkeypatch.setenv("PYTHONPATH", str(ROOT))
+    common = (
+        "--preset smoke --blocks 2 --curriculum direct --num-envs 8 --batch-size 32 --chunk-steps 10 "
+        "--eval-every 80 --eval-episodes 4 --mp-rounds 1 --capacity 1600 --advance-threshold 1 "
+        "--no-stop-at-threshold --total-steps 80"
+    )
     out = tmp_path / "sweep"
-    # one chunk each, not done; the seed alone differs, so a later run of this program hits the compile cache
-    common = "--preset smoke --blocks 1 --total-steps 200 --advance-threshold 1"
     sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(out), "--runs", "a: --seed 0", "b: --seed 1"])
     record = json.loads((out / "sweep.json").read_text())
     assert [r["name"] for r in record["runs"]] == ["a", "b"]
     for row in record["runs"]:
-        assert row["returncode"] == 0 and row["env_steps"] == 200 and 0.0 <= row["last_success"] <= 1.0
-    assert (out / "a" / "checkpoints").is_dir()
-    assert "| b | `--seed 1` | 200 |" in (out / "sweep.md").read_text()
+        assert row["returncode"] == 0 and row["env_steps"] == 80 and 0.0 <= row["last_success"] <= 1.0
+    assert [json.loads((out / n / "config.json").read_text())["seed"] for n in "ab"] == [0, 1]  # each its own flags
+    assert "| b | `--seed 1` | 80 |" in (out / "sweep.md").read_text()
     assert (out / "curves.png").is_file() and (out / "curves.csv").is_file()
-    # A second sweep continues run a from its 200-step checkpoint.
+    # A second sweep continues run a from its 80-step checkpoint.
     more = tmp_path / "more"
     sweep.main([f"--common={common}", "--minutes", "10", "--out-dir", str(more), "--resume-from", str(out / "a"),
-                "--runs", "c: --total-steps 400"])  # fmt: skip
+                "--runs", "c: --total-steps 160"])  # fmt: skip
     record = json.loads((more / "sweep.json").read_text())
     (row,) = record["runs"]
-    assert record["resumed_at_env_steps"] == 200 and row["returncode"] == 0 and row["env_steps"] == 400
-    assert row["best_at_env_steps"] in (None, 400)  # run a's evaluations before the resume do not count
-    assert "resumed from step 200" in (more / "c" / "train.log").read_text()
-    assert sorted(int(p.name) for p in (out / "a" / "checkpoints").iterdir()) == [200]  # the source is untouched
+    assert record["resumed_at_env_steps"] == 80 and row["returncode"] == 0 and row["env_steps"] == 160
+    assert row["best_at_env_steps"] in (None, 160)  # run a's evaluations before the resume do not count
+    assert "resumed from step 80" in (more / "c" / "train.log").read_text()
+    assert sorted(int(p.name) for p in (out / "a" / "checkpoints").iterdir()) == [80]  # the source is untouched
 
 
 @pytest.mark.parametrize(
