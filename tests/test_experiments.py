@@ -170,7 +170,7 @@ def test_curricula_figure_averages_seeds_of_each_cell(tmp_path):
 
 def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path, monkeypatch):
     # Each run is stackjax.train's command line over PointReach (tiny_config's shapes, so
-    # the compile cache is the reliability tests'): one chunk each; the seed alone differs.
+    # the persistent compile cache is the other PointReach tests'): one chunk each; the seed alone differs.
     monkeypatch.setattr(sweep, "TRAIN_COMMAND", (sys.executable, str(ROOT / "tests" / "helpers" / "reach_cli.py")))
     monkeypatch.setenv("PYTHONPATH", str(ROOT))
     common = (
