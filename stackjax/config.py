@@ -338,15 +338,15 @@ class TrainConfig:
     """sequential: pick-and-place 1, 2 blocks, then towers of 2..blocks, advancing on
     evaluation success; uniform: each episode draws 1..blocks active cubes; direct:
     tower of `blocks` from scratch."""
-    num_envs: int = 4096
+    num_envs: int = 256
     """Parallel environments."""
-    batch_size: int = 4096
+    batch_size: int = 256
     """SGD batch size."""
-    updates_per_step: int = 4
+    updates_per_step: int = 16
     """SGD updates per vectorised env step."""
     total_steps: int = 100_000_000
     """Budget in env steps over all stages (one vectorised step of E envs counts E)."""
-    chunk_steps: int = 100
+    chunk_steps: int = 50
     """Vectorised env steps per compiled training chunk; the host logs between chunks."""
     seed: int = 0
     """Random seed."""
@@ -366,11 +366,12 @@ class TrainConfig:
     """Stop this process after this many minutes of wall-clock, saving a checkpoint after
     the running chunk and its evaluation if one is due (a time-boxed or preemptible
     segment); continue with --resume."""
-    eval_every: int = 2_000_000
+    eval_every: int = 200_000
     """Env steps between evaluations (and checkpoints) within a stage, rounded up to whole
     chunks."""
-    eval_episodes: int = 100
-    """Episodes per evaluation, run in parallel with the deterministic policy."""
+    eval_episodes: int = 256
+    """Episodes per evaluation, run in parallel with the deterministic policy (64 passed
+    tower 4 on a high draw: experiments/results/LOG.md, twenty-third session)."""
     advance_threshold: float = 0.8
     """Evaluation success that moves the sequential curriculum to its next stage (and
     ends training in the final stage, with --stop-at-threshold)."""
@@ -381,12 +382,13 @@ class TrainConfig:
     """Also end a stage that is not the last once this many evaluations in a row have
     not beaten its best success by 0.05: the paper switched stages by hand "when the
     policy begins to converge" (None: only --advance-threshold ends a stage)."""
-    rehearse_previous: bool = False
+    rehearse_previous: bool = True
     """Sequential curriculum: every stage also trains on episodes of the previous stage,
     so the old skill is rehearsed while the new one is learnt: a stage that adds a cube
     draws each episode's count uniformly from the two, and tower 2 (as many cubes as
     pick-and-place 2) draws half its episodes' goals from pick-and-place. Evaluation
-    keeps the stage's own task and count."""
+    keeps the stage's own task and count. The direct and uniform curricula have one
+    stage and ignore it."""
     critic_warmup_steps: int = 0
     """Env steps at the start of every stage after the first in which only the critics
     learn: the actor and the entropy temperature keep the previous stage's weights while
@@ -401,13 +403,20 @@ class TrainConfig:
     preset: Preset | None = None
     """Defaults to start from: gpu, cpu or smoke (a CPU run of a few minutes); None: the
     device's own."""
-    agent: Annotated[AgentConfig, tyro.conf.OmitArgPrefixes] = AgentConfig()
+    # The recipe that trained checkpoints/ (experiments/results/LOG.md, README "Training
+    # recipe"): its starts, hindsight distractors, table-only relabelling, 5 cm fingers and
+    # averaged actor differ from the defaults of the env, buffer and agent on their own.
+    agent: Annotated[AgentConfig, tyro.conf.OmitArgPrefixes] = AgentConfig(eval_actor_tau=0.001)
     """The agent."""
-    starts: Annotated[StartConfig, tyro.conf.OmitArgPrefixes] = StartConfig()
+    starts: Annotated[StartConfig, tyro.conf.OmitArgPrefixes] = StartConfig(
+        grasp_start_prob=0.5, grasp_start_height=0.45, placed_start_prob=0.5
+    )
     """Held, pre-grasp and placed starts of every stage's training episodes."""
-    physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig()
+    physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig(finger_open=0.05)
     """The simulated scene of every stage (evaluation of the checkpoints uses it too)."""
-    buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(capacity=10_000_000)
+    buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(
+        capacity=500_000, relabel_on_table_only=True, distractor_prob=0.5, distractor_air_prob=0.2
+    )
     """The replay buffer."""
 
     @property
@@ -436,10 +445,6 @@ class TrainConfig:
         if heights and self.curriculum != "sequential":
             raise ValueError(
                 f"air_heights: only the sequential curriculum has pick-and-place stages; got {self.curriculum}"
-            )
-        if self.rehearse_previous and self.curriculum != "sequential":
-            raise ValueError(
-                f"rehearse_previous: only the sequential curriculum has a previous stage; got {self.curriculum}"
             )
         if self.critic_warmup_steps and self.has_one_stage:
             raise ValueError(

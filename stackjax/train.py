@@ -35,7 +35,7 @@ from stackjax import parallel
 from stackjax.agent.sac import SAC, SACState, params_finite
 from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit
-from stackjax.config import AgentConfig, BufferConfig, TrainConfig
+from stackjax.config import PhysicsConfig, TrainConfig
 from stackjax.curriculum import Stage, make_stages
 from stackjax.env.stack import StackEnv, count_placed
 from stackjax.evaluate import make_evaluator, summarize
@@ -43,27 +43,22 @@ from stackjax.her import BufferState, describe_batch, make_her_buffer
 from stackjax.logger import RunLogger, truncate_metrics
 from stackjax.provenance import device_name, utc_now, versions
 
+# gpu: TrainConfig's defaults, the recipe that passed tower 4 on one H200 at 5.3k env-steps/s
+# (experiments/results/LOG.md, twenty-third session). cpu: the same replay ratio (16 sampled
+# transitions per env step) at 16 envs, as checkpoints/ up to tower 3 were trained.
 PRESETS: dict[str, TrainConfig] = {
-    # 1,024 envs x 16 updates of 4,096 (replay ratio 64) learnt pick-and-place where
-    # 4,096 envs x 4 updates (ratio 4) did not: experiments/results/LOG.md, 2026-12-13.
-    "gpu": TrainConfig(
-        preset="gpu",
-        num_envs=1024,
-        updates_per_step=16,
-        eval_every=1_000_000,
-        agent=AgentConfig(tau=0.005),
-    ),
-    "cpu": TrainConfig(
+    "gpu": TrainConfig(preset="gpu"),
+    "cpu": dataclasses.replace(
+        TrainConfig(),
         preset="cpu",
         num_envs=16,
-        batch_size=256,
         updates_per_step=1,
         chunk_steps=25,
-        eval_every=20_000,
-        eval_episodes=32,
-        buffer=BufferConfig(capacity=500_000),
+        eval_every=100_000,
+        eval_episodes=64,
     ),
-    "smoke": TrainConfig(
+    "smoke": dataclasses.replace(
+        TrainConfig(),
         preset="smoke",
         blocks=2,
         num_envs=8,
@@ -74,7 +69,7 @@ PRESETS: dict[str, TrainConfig] = {
         eval_every=400,
         eval_episodes=8,
         advance_threshold=0.0,  # every evaluation advances: the run visits every stage
-        buffer=BufferConfig(capacity=20_000),
+        buffer=dataclasses.replace(TrainConfig().buffer, capacity=20_000),
     ),
 }
 PLATEAU_GAIN = 0.05  # success gain that counts as progress for --advance-patience (about 1 s.e. at 100 episodes)
@@ -261,10 +256,11 @@ def check_resumable(config: TrainConfig, trained: dict) -> list[str]:
     """Raise ValueError if a checkpoint trained with `trained` cannot continue as
     `config`; returns the physics fields that change (as "name a -> b"), which only
     --resume-new-physics allows."""
-    now, default = config_to_dict(config), config_to_dict(TrainConfig())
+    # A field newer than the checkpoint had its class's default then: the scene's, not training's.
+    now, default = config_to_dict(config), config_to_dict(TrainConfig(physics=PhysicsConfig()))
     changed = []
     for name in RESUME_MATCH_FIELDS:
-        before = trained.get(name, default[name])  # a field newer than the checkpoint had its default
+        before = trained.get(name, default[name])
         if isinstance(before, dict):  # the same for the fields of a nested config
             before = {**default[name], **before}
         if name == "physics" and config.resume_new_physics:

@@ -150,7 +150,7 @@ def test_sequential_stages_carry_the_agent(tmp_path):
 @pytest.mark.parametrize("curriculum", ["sequential", "uniform", "direct"])
 def test_held_starts_are_for_training_only(curriculum):
     starts = StartConfig(grasp_start_prob=0.5, grasp_start_height=0.2, pregrasp_start_prob=0.25)
-    config = TrainConfig(blocks=3, curriculum=curriculum, starts=starts)
+    config = TrainConfig(blocks=3, curriculum=curriculum, starts=starts, rehearse_previous=False)
     for stage in make_stages(config):
         assert stage.env.starts == starts and stage.eval_env.starts == StartConfig()
         assert dataclasses.replace(stage.env, starts=StartConfig(), min_active_blocks=None) == stage.eval_env
@@ -162,7 +162,7 @@ def test_held_starts_are_for_training_only(curriculum):
 
 
 def test_physics_flags_reach_every_stage_and_its_evaluation():
-    physics = PhysicsConfig(finger_ramp=0.05, block_mass=0.3)
+    physics = dataclasses.replace(TrainConfig().physics, finger_ramp=0.05, block_mass=0.3)
     stages = make_stages(TrainConfig(blocks=3, physics=physics))
     assert len(stages) == 4 and all(s.env.physics == s.eval_env.physics == physics for s in stages)
     config = parse_or_exit(TrainConfig, ["--finger-ramp", "0.05", "--block-mass", "0.3"])
@@ -241,7 +241,8 @@ def test_air_heights_add_lower_pick_and_place_stages_first():
 
 
 def test_rehearse_previous_trains_each_stage_beside_the_previous_one():
-    stages = make_stages(TrainConfig(blocks=4, air_heights=(0.1,), rehearse_previous=True))
+    free = StartConfig()  # free starts: a stage without rehearsal trains in its evaluation env
+    stages = make_stages(TrainConfig(blocks=4, air_heights=(0.1,), rehearse_previous=True, starts=free))
     assert [s.name for s in stages] == [
         "pick_and_place-1-air0.1", "pick_and_place-1", "pick_and_place-2", "tower-2", "tower-3", "tower-4",
     ]  # fmt: skip
@@ -253,8 +254,12 @@ def test_rehearse_previous_trains_each_stage_beside_the_previous_one():
     assert all(s.eval_env.rehearsal_task is None for s in stages)
     single = [s for s in stages if s.env.fewest_active == s.env.num_blocks and s.env.rehearsal_task is None]
     assert all(s.env == s.eval_env for s in single)  # one compiled env
-    plain = make_stages(TrainConfig(blocks=4, air_heights=(0.1,)))
+    plain = make_stages(TrainConfig(blocks=4, air_heights=(0.1,), rehearse_previous=False, starts=free))
     assert all(s.env == s.eval_env for s in plain)
+    # the one-stage curricula have nothing to rehearse
+    for curriculum in ("direct", "uniform"):
+        (only,) = make_stages(TrainConfig(blocks=4, curriculum=curriculum, rehearse_previous=True))
+        assert only.env.rehearsal_task is None and only.env.fewest_active == (1 if curriculum == "uniform" else 4)
 
 
 @pytest.mark.parametrize(
@@ -266,7 +271,6 @@ def test_rehearse_previous_trains_each_stage_beside_the_previous_one():
         ({"advance_patience": 0}, "advance_patience must be positive"),
         ({"advance_patience": 2, "curriculum": "direct"}, "advance_patience: this curriculum has one stage"),
         ({"advance_patience": 2, "blocks": 1}, "advance_patience: this curriculum has one stage"),
-        ({"rehearse_previous": True, "curriculum": "uniform"}, "rehearse_previous: only the sequential curriculum"),
         ({"critic_warmup_steps": 100, "curriculum": "direct"}, "critic_warmup_steps: only the sequential"),
         ({"critic_warmup_steps": 100, "blocks": 1}, "critic_warmup_steps: only the sequential"),
         ({"critic_warmup_steps": -1}, "critic_warmup_steps must be an integer >= 0"),
@@ -300,6 +304,12 @@ def test_resume_refuses_other_stages_and_reads_checkpoints_older_than_a_field():
         train_lib.check_resumable(dataclasses.replace(wider, air_heights=(0.1,)), trained)
     with pytest.raises(ValueError, match="resume_new_physics: only a resumed run"):
         TrainConfig(resume_new_physics=True)
+    # A checkpoint older than finger_open was trained at the scene's 0.035, not at training's 0.05.
+    before_finger_open = train_lib.config_to_dict(TrainConfig(physics=PhysicsConfig()))
+    del before_finger_open["physics"]["finger_open"]
+    with pytest.raises(ValueError, match="resume: the checkpoint has physics=.*'finger_open': 0.035"):
+        train_lib.check_resumable(TrainConfig(), before_finger_open)
+    train_lib.check_resumable(TrainConfig(physics=PhysicsConfig()), before_finger_open)
 
 
 def test_resume_continues_from_the_checkpoint(tmp_path, capsys):
@@ -321,11 +331,11 @@ def test_resume_continues_from_the_checkpoint(tmp_path, capsys):
     np.testing.assert_allclose(resumed_alpha, float(np.exp(saved.log_alpha)), rtol=0.01)
     assert abs(float(np.exp(saved.log_alpha)) - 1.0) > 0.01
     # A third segment in a changed scene: the log says so and the run records it.
-    wider = tiny_config(tmp_path / "run", 15 * chunk, resume=True, resume_new_physics=True)
-    wider = dataclasses.replace(wider, physics=PhysicsConfig(finger_open=0.05))
-    assert train_lib.train(wider, make_env=reach_envs)["env_steps"] == 15 * chunk
-    assert f"physics changed at step {14 * chunk:,}: finger_open 0.035 -> 0.05" in capsys.readouterr().err
-    assert json.loads((tmp_path / "run" / "config.json").read_text())["physics"]["finger_open"] == 0.05
+    narrower = tiny_config(tmp_path / "run", 15 * chunk, resume=True, resume_new_physics=True)
+    narrower = dataclasses.replace(narrower, physics=PhysicsConfig(finger_open=0.035))
+    assert train_lib.train(narrower, make_env=reach_envs)["env_steps"] == 15 * chunk
+    assert f"physics changed at step {14 * chunk:,}: finger_open 0.05 -> 0.035" in capsys.readouterr().err
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["physics"]["finger_open"] == 0.035
 
 
 def test_sigterm_saves_and_returns(tmp_path):
