@@ -22,6 +22,7 @@ import jax
 import jax.numpy as jnp
 import optax
 from flax import struct
+from jax.flatten_util import ravel_pytree
 
 from stackjax import parallel
 from stackjax.agent import losses
@@ -221,7 +222,10 @@ class SAC:
 
 
 def _all_finite(tree) -> jax.Array:
-    return jnp.all(jnp.stack([jnp.all(jnp.isfinite(x)) for x in jax.tree.leaves(tree)]))
+    # One check over the leaves flattened into a vector: a reduction per leaf (183 of
+    # them in an update) tripled XLA:CPU's compile time (38 s against 12 s for a small
+    # ReNN; experiments/results/LOG.md, twenty-fourth session).
+    return jnp.all(jnp.isfinite(ravel_pytree(tree)[0]))
 
 
 def params_finite(state: SACState) -> jax.Array:
