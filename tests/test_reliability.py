@@ -270,13 +270,13 @@ BAD_INPUT = [  # 39 cases over the four CLIs; the benchmarks' own are in test_be
     (train_lib, ["--devices", "64"], "--devices"),  # more than JAX sees
     (train_lib, ["--max-minutes", "0"], "--max-minutes"),
     (train_lib, ["--run-dir", "{file}"], "--run-dir"),
-    (train_lib, ["--distractor-air-prob", "0.5"], "--distractor-air-prob"),  # without --distractor-prob
+    (train_lib, ["--distractor-prob", "0", "--distractor-air-prob", "0.5"], "--distractor-air-prob"),
     (train_lib, ["--resume-new-physics"], "--resume-new-physics"),  # without --resume
     (train_lib, ["--finger-open", "0.02"], "--finger-open"),  # narrower than a cube
     (
         train_lib,
         ["--resume", "--run-dir", "{mlp}", "--arch", "mlp", "--blocks", "2", "--curriculum", "direct"]
-        + ["--finger-open", "0.05"],
+        + ["--finger-open", "0.035"],  # trained at training's 0.05
         "--resume-new-physics",
     ),
     (
