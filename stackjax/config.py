@@ -403,8 +403,8 @@ class TrainConfig:
     preset: Preset | None = None
     """Defaults to start from: gpu, cpu or smoke (a CPU run of a few minutes); None: the
     device's own."""
-    # The recipe that trained checkpoints/ (experiments/results/LOG.md, README "Training
-    # recipe"): its starts, hindsight distractors, table-only relabelling, 5 cm fingers and
+    # The recipe that trained checkpoints/tower4 (experiments/results/LOG.md, README
+    # "Training"): its starts, hindsight distractors, table-only relabelling, 5 cm fingers and
     # averaged actor differ from the defaults of the env, buffer and agent on their own.
     agent: Annotated[AgentConfig, tyro.conf.OmitArgPrefixes] = AgentConfig(eval_actor_tau=0.001)
     """The agent."""
