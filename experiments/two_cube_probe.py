@@ -330,7 +330,7 @@ def frozen_failures(result: dict, actions: np.ndarray, ctrl_range: np.ndarray) -
 def policy_actions(sac: SAC, agent: SACState, result: dict) -> np.ndarray:
     """The evaluated deterministic policy's actions [T, E, 4] at every recorded observation."""
     act = lambda obs: sac.act(agent, obs, None, deterministic=True, evaluation=True)
-    return np.asarray(jax.vmap(act)(result["obs"]))
+    return np.asarray(jax.jit(jax.vmap(act))(result["obs"]))
 
 
 def probe(checkpoint: pathlib.Path, args: Args) -> dict:

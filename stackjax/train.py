@@ -261,18 +261,19 @@ def check_resumable(config: TrainConfig, trained: dict) -> list[str]:
     changed = []
     for name in RESUME_MATCH_FIELDS:
         before = trained.get(name, default[name])
-        if isinstance(before, dict):  # the same for the fields of a nested config
-            before = {**default[name], **before}
-        if name == "physics" and config.resume_new_physics:
-            changed = [
-                f"{field} {before[field]!r} -> {value!r}"
-                for field, value in now[name].items()
-                if before[field] != value
-            ]
+        if not isinstance(before, dict):
+            if before != now[name]:
+                raise ValueError(f"resume: the checkpoint has {name}={before!r}; got {now[name]!r}")
             continue
-        if before != now[name]:
+        before = {**default[name], **before}  # the same for the fields of a nested config
+        differ = [
+            f"{field} {before[field]!r} -> {value!r}" for field, value in now[name].items() if before[field] != value
+        ]
+        if name == "physics" and config.resume_new_physics:
+            changed = differ
+        elif differ:
             hint = " (--resume-new-physics lets the physics change)" if name == "physics" else ""
-            raise ValueError(f"resume: the checkpoint has {name}={before!r}; got {now[name]!r}{hint}")
+            raise ValueError(f"resume: the checkpoint's {name} differs: {', '.join(differ)}{hint}")
     for name in AGENT_SHAPE_FIELDS:
         if trained["agent"][name] != now["agent"][name]:
             raise ValueError(

@@ -20,6 +20,22 @@ from stackjax.env.stack import (
 )
 
 B = 4
+STEPPED = 16  # envs of the start tests that step
+
+
+def reset_all(config: EnvConfig, keys: jax.Array):
+    """Jitted vmapped resets of `config`'s env: one compile, several times faster on the
+    CPU than running the reset's ops one by one for each new batch size."""
+    return jax.jit(jax.vmap(StackEnv(config).reset))(keys)
+
+
+@pytest.fixture(scope="module")
+def pick2_step():
+    """Jitted vmapped step of STEPPED two-cube pick-and-place envs with the default starts
+    and physics. Starts change only `reset`, which `step` runs at an auto-reset (after
+    100 steps here): the start tests reset with their own env and step with this one,
+    one compile for all of them."""
+    return jax.jit(jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2)).step))
 
 
 def test_reset_shapes_padding_and_mask(env2_steps):
@@ -179,28 +195,27 @@ def test_finger_ramp_outside_0_1_is_refused(ramp):
         PhysicsConfig(finger_ramp=ramp)
 
 
-def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper():
+def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper(pick2_step):
     config = EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=1.0))
-    env = StackEnv(config)
-    state = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.key(7), B))
+    start = state = reset_all(config, jax.random.split(jax.random.key(7), STEPPED))
+    step, rows = pick2_step, np.arange(STEPPED)
     grip, blocks = np.asarray(state.obs.gripper_pos), np.asarray(state.obs.block_pos)
-    held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [B]
-    np.testing.assert_allclose(grip, blocks[np.arange(B), held], atol=1e-6)  # grip site at a cube's centre
+    held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [STEPPED]
+    np.testing.assert_allclose(grip, blocks[rows, held], atol=1e-6)  # grip site at a cube's centre
     np.testing.assert_allclose(state.data.qpos[:, 3:5], scene.BLOCK_HALF)  # pads on its faces
     np.testing.assert_array_equal(state.data.ctrl[:, 3:5], 0.0)  # servos squeezing
     # Up with the fingers shut for 10 steps (0.4 s): the held cube rises with the gripper,
     # the other stays on the table.
-    step = jax.jit(jax.vmap(env.step))
-    up_closed = jnp.tile(jnp.array([0.0, 0.0, 1.0, -1.0]), (B, 1))
+    up_closed = jnp.tile(jnp.array([0.0, 0.0, 1.0, -1.0]), (STEPPED, 1))
     for _ in range(10):
         state = step(state, up_closed)
     grip, blocks = np.asarray(state.obs.gripper_pos), np.asarray(state.obs.block_pos)
-    lifted = blocks[np.arange(B), held]
+    lifted = blocks[rows, held]
     assert (lifted[:, 2] > 0.15).all(), lifted
     assert (np.linalg.norm(lifted - grip, axis=-1) < 0.02).all()
-    assert (blocks[np.arange(B), 1 - held][:, 2] < scene.BLOCK_HALF + 0.005).all()
+    assert (blocks[rows, 1 - held][:, 2] < scene.BLOCK_HALF + 0.005).all()
     # With the fingers open from the start, the gripper rises alone: the cube is not stuck to the pads.
-    state = jax.jit(jax.vmap(env.reset))(jax.random.split(jax.random.key(7), B))
+    state = start
     for _ in range(10):
         state = step(state, up_closed.at[:, 3].set(1.0))
     assert (np.asarray(state.obs.block_pos)[..., 2] < scene.BLOCK_HALF + 0.005).all()
@@ -209,10 +224,10 @@ def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper():
 
 def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing():
     keys = jax.random.split(jax.random.key(8), 256)
-    reset = lambda prob: jax.vmap(
-        StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=prob))).reset
+    reset = lambda prob: reset_all(
+        EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=prob)), keys
     )
-    plain, half = reset(0.0)(keys), reset(0.5)(keys)
+    plain, half = reset(0.0), reset(0.5)
     held = np.asarray(half.data.qpos[:, 3] == scene.BLOCK_HALF)  # [256]
     assert 0.4 < held.mean() < 0.6, held.mean()
     np.testing.assert_allclose(half.obs.gripper_pos[~held], np.broadcast_to(scene.GRIPPER_START, ((~held).sum(), 3)))
@@ -227,12 +242,13 @@ def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing
     np.testing.assert_array_equal(half.obs.goal, plain.obs.goal)
 
 
-def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up():
+def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up(pick2_step):
     keys = jax.random.split(jax.random.key(9), 64)
     config = EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=1.0))
-    on_table = jax.vmap(StackEnv(config).reset)(keys)
-    env = StackEnv(dataclasses.replace(config, starts=StartConfig(grasp_start_prob=1.0, grasp_start_height=0.3)))
-    lifted = jax.jit(jax.vmap(env.reset))(keys)
+    on_table = reset_all(config, keys)
+    lifted = reset_all(
+        dataclasses.replace(config, starts=StartConfig(grasp_start_prob=1.0, grasp_start_height=0.3)), keys
+    )
     blocks, table_blocks = np.asarray(lifted.obs.block_pos), np.asarray(on_table.obs.block_pos)
     held = np.argmin(np.linalg.norm(table_blocks - np.asarray(on_table.obs.gripper_pos)[:, None], axis=-1), axis=1)
     rows = np.arange(64)
@@ -243,31 +259,32 @@ def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up()
     np.testing.assert_array_equal(blocks[rows, 1 - held], table_blocks[rows, 1 - held])
     np.testing.assert_array_equal(blocks[rows, held, :2], table_blocks[rows, held, :2])
     np.testing.assert_array_equal(lifted.obs.goal, on_table.obs.goal)
-    # Holding still and shut for 10 steps (0.4 s), the fingers keep the cube up in the hand.
-    step = jax.jit(jax.vmap(env.step))
-    state = lifted
+    # Holding still and shut for 10 steps (0.4 s), the fingers keep the cube up in the hand
+    # (the first STEPPED envs).
+    state, rows, held = jax.tree.map(lambda x: x[:STEPPED], lifted), rows[:STEPPED], held[:STEPPED]
     for _ in range(10):
-        state = step(state, jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (64, 1)))
+        state = pick2_step(state, jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (STEPPED, 1)))
     after = np.asarray(state.obs.block_pos)[rows, held]
     assert (np.linalg.norm(after - np.asarray(state.obs.gripper_pos), axis=-1) < 0.02).all()
     assert (np.abs(after[:, 2] - blocks[rows, held, 2]) < 0.015).all()
 
 
 @pytest.mark.parametrize("finger_open", [0.035, 0.05])
-def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(finger_open):
+def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(finger_open, pick2_step):
     physics, starts = PhysicsConfig(finger_open=finger_open), StartConfig(pregrasp_start_prob=1.0)
     env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=starts, physics=physics))
-    reset, step = jax.jit(jax.vmap(env.reset)), jax.jit(jax.vmap(env.step))
-    start = reset(jax.random.split(jax.random.key(10), B))
+    reset = jax.jit(jax.vmap(env.reset))
+    step = pick2_step if physics == PhysicsConfig() else jax.jit(jax.vmap(env.step))
+    start = reset(jax.random.split(jax.random.key(10), STEPPED))
     grip, blocks = np.asarray(start.obs.gripper_pos), np.asarray(start.obs.block_pos)
-    held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [B]
-    rows = np.arange(B)
+    held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [STEPPED]
+    rows = np.arange(STEPPED)
     np.testing.assert_allclose(grip, blocks[rows, held], atol=1e-6)  # grip site at a cube's centre
     np.testing.assert_allclose(blocks[..., 2], scene.BLOCK_HALF)  # on the table
     np.testing.assert_allclose(start.data.qpos[:, 3:5], finger_open)  # fingers open
     np.testing.assert_allclose(start.data.ctrl[:, 3:5], finger_open)
     # Closing in place for 3 steps, then up for 10: the cube goes up in the hand.
-    close, up_closed = (jnp.tile(jnp.array(a), (B, 1)) for a in ([0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 1.0, -1.0]))
+    close, up_closed = (jnp.tile(jnp.array(a), (STEPPED, 1)) for a in ([0.0, 0.0, 0.0, -1.0], [0.0, 0.0, 1.0, -1.0]))
     state = start
     for action in [close] * 3 + [up_closed] * 10:
         state = step(state, action)
@@ -282,9 +299,7 @@ def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(
 
 def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held_ones_alone():
     keys = jax.random.split(jax.random.key(12), 512)
-    reset = lambda **kw: jax.vmap(
-        StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(**kw))).reset
-    )(keys)
+    reset = lambda **kw: reset_all(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(**kw)), keys)
     held_only, both = reset(grasp_start_prob=0.3), reset(grasp_start_prob=0.3, pregrasp_start_prob=0.3)
     at_cube = np.isclose(np.asarray(both.obs.gripper_pos)[:, None], np.asarray(both.obs.block_pos)).all(-1).any(-1)
     held = np.asarray(both.data.qpos[:, 3] == scene.BLOCK_HALF)
@@ -297,28 +312,29 @@ def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held
 
 
 @pytest.mark.parametrize(("task", "blocks"), [("pick_and_place", 2), ("tower", 4), ("pyramid", 3)])
-def test_placed_start_puts_all_but_the_highest_goal_cube_at_their_goals_and_they_stay(task, blocks):
+def test_placed_start_puts_all_but_the_highest_goal_cube_at_their_goals_and_they_stay(task, blocks, pick2_step):
     env = StackEnv(EnvConfig(task=task, num_blocks=blocks, starts=StartConfig(placed_start_prob=1.0)))
-    reset, step = jax.jit(jax.vmap(env.reset)), jax.jit(jax.vmap(env.step))
-    state = reset(jax.random.split(jax.random.key(13), 16))
+    reset = jax.jit(jax.vmap(env.reset))
+    step = pick2_step if (task, blocks) == ("pick_and_place", 2) else jax.jit(jax.vmap(env.step))
+    state, rows = reset(jax.random.split(jax.random.key(13), STEPPED)), np.arange(STEPPED)
     blocks_at, goals = np.asarray(state.obs.block_pos)[:, :blocks], np.asarray(state.obs.goal)[:, :blocks]
-    at_goal = np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6  # [16, N]
+    at_goal = np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6  # [STEPPED, N]
     np.testing.assert_array_equal(at_goal.sum(1), blocks - 1)
     free = np.argmin(at_goal, axis=1)  # the unplaced cube, whose goal is a highest one
-    np.testing.assert_allclose(goals[np.arange(16), free, 2], goals[..., 2].max(1))
-    np.testing.assert_allclose(blocks_at[np.arange(16), free, 2], scene.BLOCK_HALF)  # it starts on the table
+    np.testing.assert_allclose(goals[rows, free, 2], goals[..., 2].max(1))
+    np.testing.assert_allclose(blocks_at[rows, free, 2], scene.BLOCK_HALF)  # it starts on the table
     top = np.where(at_goal, goals[..., 2], 0.0).max(1)
     assert (np.asarray(state.obs.gripper_pos)[:, 2] >= np.maximum(scene.GRIPPER_START[2], top + 0.1) - 1e-6).all()
     # Holding still for 1 s, every placed cube stays placed.
     for _ in range(25):
-        state = step(state, jnp.zeros((16, ACTION_SIZE)))
+        state = step(state, jnp.zeros((STEPPED, ACTION_SIZE)))
     placed = np.linalg.norm(np.asarray(state.obs.block_pos)[:, :blocks] - goals, axis=-1) < 0.01
     np.testing.assert_array_equal(placed, at_goal)
 
 
 def test_rehearsal_task_draws_half_the_episodes_goals_and_starts_from_it():
     keys = jax.random.split(jax.random.key(16), 256)
-    reset = lambda config: jax.vmap(StackEnv(config).reset)(keys)
+    reset = lambda config: reset_all(config, keys)
     plain = reset(EnvConfig(task="tower", num_blocks=2))
     mixed = reset(EnvConfig(task="tower", num_blocks=2, rehearsal_task="pick_and_place"))
     goals = np.asarray(mixed.obs.goal)[:, :2]  # [256, 2, 3]
@@ -349,7 +365,7 @@ def test_bad_rehearsal_task_is_refused():
 
 def test_placed_starts_place_only_active_cubes_and_leave_the_parked_ones():
     config = EnvConfig(task="tower", num_blocks=4, min_active_blocks=1, starts=StartConfig(placed_start_prob=1.0))
-    state = jax.vmap(StackEnv(config).reset)(jax.random.split(jax.random.key(15), 64))
+    state = reset_all(config, jax.random.split(jax.random.key(15), 64))
     mask = np.asarray(state.obs.mask)[:, :4]  # [64, 4]
     blocks_at, goals = np.asarray(state.obs.block_pos)[:, :4], np.asarray(state.obs.goal)[:, :4]
     at_goal = (np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6) & mask  # masked slots read as zeros
@@ -363,7 +379,7 @@ def test_placed_starts_place_only_active_cubes_and_leave_the_parked_ones():
 def test_placed_starts_take_their_share_and_hand_the_unplaced_cube_to_held_starts():
     keys = jax.random.split(jax.random.key(14), 256)
     starts = StartConfig(placed_start_prob=0.5, grasp_start_prob=1.0)
-    state = jax.vmap(StackEnv(EnvConfig(task="tower", num_blocks=3, starts=starts)).reset)(keys)
+    state = reset_all(EnvConfig(task="tower", num_blocks=3, starts=starts), keys)
     blocks_at, goals = np.asarray(state.obs.block_pos)[:, :3], np.asarray(state.obs.goal)[:, :3]
     at_goal = np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6  # [256, 3]
     placed = at_goal.any(1)
@@ -377,7 +393,7 @@ def test_placed_starts_take_their_share_and_hand_the_unplaced_cube_to_held_start
 def test_partial_placed_starts_place_the_lowest_goals_and_hand_the_next_cube_to_held_starts(task, blocks, fewest):
     starts = StartConfig(placed_start_prob=1.0, placed_start_partial=True, grasp_start_prob=1.0)
     config = EnvConfig(task=task, num_blocks=blocks, min_active_blocks=fewest, starts=starts)
-    state = jax.vmap(StackEnv(config).reset)(jax.random.split(jax.random.key(17), 128))
+    state = reset_all(config, jax.random.split(jax.random.key(17), 128))
     mask = np.asarray(state.obs.mask)[:, :blocks]  # [E, N]
     blocks_at, goals = np.asarray(state.obs.block_pos)[:, :blocks], np.asarray(state.obs.goal)[:, :blocks]
     at_goal = (np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6) & mask  # [E, N]

@@ -43,10 +43,10 @@ def test_quickstart_trains_plots_evaluates_and_shows_a_video(tmp_path):
 def test_analysis_runs_zero_shot_attention_and_failure_modes(tmp_path):
     train_lib.train(tiny_config(tmp_path / "policy", NUM_ENVS * CHUNK_STEPS), make_env=reach_envs)
     # the evaluations of test_experiments' zero-shot and failure-mode tests, which the compile cache serves
-    overrides = 'CHECKPOINT = "policy"\nBLOCKS = 2\nCASES = ["tower:2", "tower:3"]\nEPISODES = 4'
+    overrides = 'CHECKPOINT = "policy"\nBLOCKS = 2\nCASES = ["tower:2", "pyramid:3"]\nEPISODES = 4'
     book = execute("analysis.ipynb", overrides, tmp_path)
     text = outputs(book)
-    assert "| tower | 2 |" in text and "| tower | 3 |" in text
+    assert "| tower | 2 |" in text and "| pyramid | 3 |" in text
     assert "'success'" in text and "'oscillation_without_progress'" in text  # the failure-mode counts
     images = [o for c in book.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
     assert len(images) == 2  # the attention figure and the failure-mode bars

@@ -74,8 +74,8 @@ def test_random_actions_at_six_blocks_stay_finite(impl, env6, env6_rollout):
 def test_grasped_cube_is_lifted_and_held_for_2s(env2, env2_steps):
     """The expert grasps and lifts; then the hand holds still, closed, for 2 s."""
     reset, step = env2_steps
-    state = reset(jax.random.split(jax.random.key(3), 8))
-    expert = jax.vmap(lambda _: init_expert())(jnp.arange(8))
+    state = reset(jax.random.split(jax.random.key(3), BATCH))
+    expert = jax.vmap(lambda _: init_expert())(jnp.arange(BATCH))
     expert_fn = jax.jit(jax.vmap(expert_step))
     for _ in range(60):  # up to LIFT's end: phase CARRY (5) or later
         expert, action = expert_fn(expert, state.obs)
@@ -83,9 +83,9 @@ def test_grasped_cube_is_lifted_and_held_for_2s(env2, env2_steps):
         if bool((expert.phase >= 5).all()):
             break
     assert bool((expert.phase >= 5).all())
-    rows, held = np.arange(8), np.asarray(expert.block)
+    rows, held = np.arange(BATCH), np.asarray(expert.block)
     offset_before = np.asarray(state.obs.block_pos)[rows, held] - np.asarray(state.obs.gripper_pos)
-    hold = jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (8, 1))  # stay, fingers closed
+    hold = jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (BATCH, 1))  # stay, fingers closed
     for _ in range(int(round(2.0 / env2.dt))):
         state = step(state, hold)
     block_z = np.asarray(state.obs.block_pos)[rows, held, 2]
@@ -101,9 +101,10 @@ def test_grasped_cube_is_lifted_and_held_for_2s(env2, env2_steps):
 
 def test_mjx_agrees_with_c_mujoco_on_the_same_actions(env2, env2_steps):
     """Replay an expert pick-and-place in C MuJoCo (mj_step) and compare trajectories."""
+    # BATCH envs, as in the test above, so both share one compiled step; env 0 is compared.
     reset, step = env2_steps
-    state = reset(jax.random.split(jax.random.key(4), 1))
-    expert = jax.vmap(lambda _: init_expert())(jnp.arange(1))
+    state = reset(jax.random.split(jax.random.key(4), BATCH))
+    expert = jax.vmap(lambda _: init_expert())(jnp.arange(BATCH))
     expert_fn = jax.jit(jax.vmap(expert_step))
     model = env2.mj_model
     data = mujoco.MjData(model)

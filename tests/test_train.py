@@ -294,7 +294,10 @@ def test_resume_refuses_other_stages_and_reads_checkpoints_older_than_a_field():
     trained = train_lib.config_to_dict(switch)
     del trained["physics"]["contact_timeconst"]
     train_lib.check_resumable(switch, trained)
-    with pytest.raises(ValueError, match="resume: the checkpoint has physics=.*--resume-new-physics"):
+    with pytest.raises(
+        ValueError,
+        match=r"^resume: the checkpoint's physics differs: finger_ramp 0.05 -> 1.0, finger_open 0.035 -> 0.05 \(",
+    ):
         train_lib.check_resumable(TrainConfig(), trained)
     # --resume-new-physics lets it change, and names what changed.
     wider = TrainConfig(physics=PhysicsConfig(finger_ramp=0.05, finger_open=0.05), resume=True, resume_new_physics=True)
@@ -307,7 +310,7 @@ def test_resume_refuses_other_stages_and_reads_checkpoints_older_than_a_field():
     # A checkpoint older than finger_open was trained at the scene's 0.035, not at training's 0.05.
     before_finger_open = train_lib.config_to_dict(TrainConfig(physics=PhysicsConfig()))
     del before_finger_open["physics"]["finger_open"]
-    with pytest.raises(ValueError, match="resume: the checkpoint has physics=.*'finger_open': 0.035"):
+    with pytest.raises(ValueError, match=r"^resume: the checkpoint's physics differs: finger_open 0.035 -> 0.05 \("):
         train_lib.check_resumable(TrainConfig(), before_finger_open)
     train_lib.check_resumable(TrainConfig(physics=PhysicsConfig()), before_finger_open)
 

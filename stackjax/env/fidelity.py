@@ -24,14 +24,17 @@ def resting_tower(env: StackEnv, steps: int, worlds: int) -> dict:
     the physics stayed sound, and whether the bounds above hold."""
     if steps > env.max_episode_steps:  # an auto-reset would scatter the tower
         raise ValueError(f"steps must be at most the episode's {env.max_episode_steps}; got {steps}")
-    state = env.with_tower(jax.vmap(env.reset)(jax.random.split(jax.random.key(0), worlds)), TOWER_XY)
     hold = jnp.tile(jnp.array([0.0, 0.0, 0.0, 1.0]), (worlds, 1))
 
     def body(state, _):
         state = jax.vmap(env.step)(state, hold)
         return state, (state.final_obs.block_pos, state.blown_up)
 
-    _, (block_pos, blown_up) = jax.jit(lambda s: jax.lax.scan(body, s, length=steps))(state)
+    def rollout(keys):  # one program, the reset too: no op-by-op dispatch before the scan
+        state = env.with_tower(jax.vmap(env.reset)(keys), TOWER_XY)
+        return jax.lax.scan(body, state, length=steps)[1]
+
+    block_pos, blown_up = jax.jit(rollout)(jax.random.split(jax.random.key(0), worlds))
     block_pos = np.asarray(block_pos)[..., : env.num_blocks, :]  # [T, W, N, 3]
     z = block_pos[..., 2]
     sink = np.concatenate([scene.BLOCK_HALF - z[..., :1], 2 * scene.BLOCK_HALF - np.diff(z, axis=-1)], -1)
