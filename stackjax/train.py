@@ -215,6 +215,7 @@ class Progress:
     last_success: float | None = None
     stage_best: float = 0.0  # the current stage's last evaluation success that beat the one before by PLATEAU_GAIN
     evals_since_best: int = 0  # evaluations of the current stage since then
+    stage_evals: int = 0  # evaluations of the current stage: the progress bar shows no other stage's success
     stages: list = dataclasses.field(default_factory=list)  # finished: name, env_steps, wall_s, success
 
 
@@ -408,7 +409,8 @@ class _Run:
             self.agent, self.key = state.agent, state.key
             record = _train_record(metrics, seconds, trainer)
             self._log("train", stage, **record)
-            self.logger.progress(progress.env_steps, stage.name, record["env_steps_per_s"], progress.last_success)
+            success = progress.last_success if progress.stage_evals else None
+            self.logger.progress(progress.env_steps, stage.name, record["env_steps_per_s"], success)
             budget_spent = progress.env_steps >= config.total_steps
             evaluated = advanced = False
             if since_eval >= period or budget_spent:  # before a stop, so that a segment's end loses no evaluation
@@ -449,6 +451,7 @@ class _Run:
         progress = self.progress
         result = summarize(jax.device_get(evaluate(self.agent, key)))
         progress.evals += 1
+        progress.stage_evals += 1
         progress.last_success = result["success_rate"]
         self._log("eval", stage, **{f"eval/{k}": v for k, v in result.items()})
         last = progress.stage == len(self.stages) - 1
@@ -469,7 +472,7 @@ class _Run:
             return False
         progress.stage += 1
         progress.stage_env_steps = 0
-        progress.stage_best, progress.evals_since_best = 0.0, 0
+        progress.stage_best, progress.evals_since_best, progress.stage_evals = 0.0, 0, 0
         return True
 
     def save(self) -> None:

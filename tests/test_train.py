@@ -25,7 +25,7 @@ from stackjax.cli import parse_or_exit
 from stackjax.config import AgentConfig, BufferConfig, PhysicsConfig, StartConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.reach import PointReach
-from stackjax.logger import read_metrics
+from stackjax.logger import RunLogger, read_metrics
 from tests.helpers.reach_train import CHUNK_STEPS, NUM_ENVS, tiny_config
 
 SLOTS = 2
@@ -127,13 +127,19 @@ def test_training_learns_point_reach(tmp_path):
     assert list((tmp_path / "run" / "tensorboard").iterdir())  # TensorBoard events
 
 
-def test_sequential_stages_carry_the_agent(tmp_path):
+def test_sequential_stages_carry_the_agent(tmp_path, monkeypatch):
     stage_steps = 8 * NUM_ENVS * CHUNK_STEPS  # updates start in chunk 5, once an episode has ended
     config = tiny_config(
         tmp_path / "run", 10**6, curriculum="sequential", advance_threshold=0.0, eval_every=stage_steps,
         stop_at_threshold=True,
     )  # fmt: skip
+    bar = []  # (stage, success) of every progress-bar update
+    monkeypatch.setattr(RunLogger, "progress", lambda self, steps, stage, rate, success: bar.append((stage, success)))
     summary = train_lib.train(config, make_env=reach_envs)
+    # Each stage ends at its first evaluation, after its last bar update: no bar shows a
+    # success, though the stage before had one.
+    assert [stage for stage, _ in bar] == [s["name"] for s in summary["stages"] for _ in range(8)]
+    assert all(success is None for _, success in bar) and summary["last_success"] is not None
     names = [s.name for s in make_stages(config)]
     assert names == ["pick_and_place-1", "pick_and_place-2", "tower-2"]
     assert [s["name"] for s in summary["stages"]] == names and summary["done"]
@@ -204,9 +210,9 @@ def test_a_gain_of_five_episodes_in_100_counts_despite_rounding():
 
 def test_progress_of_a_checkpoint_older_than_the_plateau_counters_loads():
     old = dataclasses.asdict(train_lib.Progress(stage=2, evals=7))
-    del old["stage_best"], old["evals_since_best"]
+    del old["stage_best"], old["evals_since_best"], old["stage_evals"]
     progress = train_lib.Progress(**old)
-    assert progress.stage == 2 and progress.stage_best == 0.0 and progress.evals_since_best == 0
+    assert progress.stage == 2 and progress.stage_best == 0.0 and progress.evals_since_best == progress.stage_evals == 0
 
 
 def test_a_run_moves_on_at_each_plateau_and_counts_anew_in_every_stage(tmp_path, monkeypatch):
