@@ -30,12 +30,19 @@ def reset_all(config: EnvConfig, keys: jax.Array):
 
 
 @pytest.fixture(scope="module")
-def pick2_step():
-    """Jitted vmapped step of STEPPED two-cube pick-and-place envs with the default starts
-    and physics. Starts change only `reset`, which `step` runs at an auto-reset (after
-    100 steps here): the start tests reset with their own env and step with this one,
-    one compile for all of them."""
-    return jax.jit(jax.vmap(StackEnv(EnvConfig(task="pick_and_place", num_blocks=2)).step))
+def step_for():
+    """config -> jitted vmapped step of its scene, compiled once per scene. Starts change
+    only `reset`, which `step` runs at an auto-reset (after 50 steps per cube, past the
+    steps these tests take), so configs that differ only in their starts share one."""
+    steps = {}
+
+    def step_for(config: EnvConfig):
+        scene_config = dataclasses.replace(config, starts=StartConfig())
+        if scene_config not in steps:
+            steps[scene_config] = jax.jit(jax.vmap(StackEnv(scene_config).step))
+        return steps[scene_config]
+
+    return step_for
 
 
 def test_reset_shapes_padding_and_mask(env2_steps):
@@ -195,10 +202,10 @@ def test_finger_ramp_outside_0_1_is_refused(ramp):
         PhysicsConfig(finger_ramp=ramp)
 
 
-def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper(pick2_step):
+def test_grasp_start_holds_a_cube_that_lifts_with_the_gripper(step_for):
     config = EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=1.0))
     start = state = reset_all(config, jax.random.split(jax.random.key(7), STEPPED))
-    step, rows = pick2_step, np.arange(STEPPED)
+    step, rows = step_for(config), np.arange(STEPPED)
     grip, blocks = np.asarray(state.obs.gripper_pos), np.asarray(state.obs.block_pos)
     held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [STEPPED]
     np.testing.assert_allclose(grip, blocks[rows, held], atol=1e-6)  # grip site at a cube's centre
@@ -242,7 +249,7 @@ def test_grasp_start_prob_sets_the_share_of_held_starts_and_zero_changes_nothing
     np.testing.assert_array_equal(half.obs.goal, plain.obs.goal)
 
 
-def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up(pick2_step):
+def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up(step_for):
     keys = jax.random.split(jax.random.key(9), 64)
     config = EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(grasp_start_prob=1.0))
     on_table = reset_all(config, keys)
@@ -263,19 +270,17 @@ def test_grasp_start_height_lifts_the_held_cube_and_hand_which_then_hold_it_up(p
     # (the first STEPPED envs).
     state, rows, held = jax.tree.map(lambda x: x[:STEPPED], lifted), rows[:STEPPED], held[:STEPPED]
     for _ in range(10):
-        state = pick2_step(state, jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (STEPPED, 1)))
+        state = step_for(config)(state, jnp.tile(jnp.array([0.0, 0.0, 0.0, -1.0]), (STEPPED, 1)))
     after = np.asarray(state.obs.block_pos)[rows, held]
     assert (np.linalg.norm(after - np.asarray(state.obs.gripper_pos), axis=-1) < 0.02).all()
     assert (np.abs(after[:, 2] - blocks[rows, held, 2]) < 0.015).all()
 
 
 @pytest.mark.parametrize("finger_open", [0.035, 0.05])
-def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(finger_open, pick2_step):
+def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(finger_open, step_for):
     physics, starts = PhysicsConfig(finger_open=finger_open), StartConfig(pregrasp_start_prob=1.0)
-    env = StackEnv(EnvConfig(task="pick_and_place", num_blocks=2, starts=starts, physics=physics))
-    reset = jax.jit(jax.vmap(env.reset))
-    step = pick2_step if physics == PhysicsConfig() else jax.jit(jax.vmap(env.step))
-    start = reset(jax.random.split(jax.random.key(10), STEPPED))
+    config = EnvConfig(task="pick_and_place", num_blocks=2, starts=starts, physics=physics)
+    start, step = reset_all(config, jax.random.split(jax.random.key(10), STEPPED)), step_for(config)
     grip, blocks = np.asarray(start.obs.gripper_pos), np.asarray(start.obs.block_pos)
     held = np.argmin(np.linalg.norm(blocks - grip[:, None], axis=-1), axis=1)  # [STEPPED]
     rows = np.arange(STEPPED)
@@ -312,11 +317,10 @@ def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held
 
 
 @pytest.mark.parametrize(("task", "blocks"), [("pick_and_place", 2), ("tower", 4), ("pyramid", 3)])
-def test_placed_start_puts_all_but_the_highest_goal_cube_at_their_goals_and_they_stay(task, blocks, pick2_step):
-    env = StackEnv(EnvConfig(task=task, num_blocks=blocks, starts=StartConfig(placed_start_prob=1.0)))
-    reset = jax.jit(jax.vmap(env.reset))
-    step = pick2_step if (task, blocks) == ("pick_and_place", 2) else jax.jit(jax.vmap(env.step))
-    state, rows = reset(jax.random.split(jax.random.key(13), STEPPED)), np.arange(STEPPED)
+def test_placed_start_puts_all_but_the_highest_goal_cube_at_their_goals_and_they_stay(task, blocks, step_for):
+    config = EnvConfig(task=task, num_blocks=blocks, starts=StartConfig(placed_start_prob=1.0))
+    state, step = reset_all(config, jax.random.split(jax.random.key(13), STEPPED)), step_for(config)
+    rows = np.arange(STEPPED)
     blocks_at, goals = np.asarray(state.obs.block_pos)[:, :blocks], np.asarray(state.obs.goal)[:, :blocks]
     at_goal = np.linalg.norm(blocks_at - goals, axis=-1) < 1e-6  # [STEPPED, N]
     np.testing.assert_array_equal(at_goal.sum(1), blocks - 1)
