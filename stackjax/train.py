@@ -133,8 +133,13 @@ def make_train(config: TrainConfig, stage: Stage, env=None, eval_env=None, mesh:
         return TrainState(agent=agent, env=env_state, buffer=buffer.init(), key=key_train, warmup_left=warmup_left)
 
     def learn(agent: SACState, buffer_state: BufferState, key: jax.Array, train_actor: jax.Array):
-        sample = lambda k: buffer.sample(buffer_state, k, batch_size)
-        return sac.update_many(agent, sample, key, num_updates, train_actor, describe_batch)
+        key_sample, key_update = jax.random.split(key)
+        # Every update's batch in one draw: the buffer does not change between the
+        # updates, and on a GPU one sample of U x B costs about what one of B does.
+        batch = buffer.sample(buffer_state, parallel.device_key(key_sample, axis), num_updates * batch_size)
+        batches = jax.tree.map(lambda x: x.reshape(num_updates, batch_size, *x.shape[1:]), batch)  # [U, B, ...]
+        agent, metrics = sac.update_many(agent, batches, key_update, train_actor)
+        return agent, metrics | parallel.mean(describe_batch(batch), axis)
 
     def iteration(state: TrainState, _):
         key, key_act, key_learn = jax.random.split(state.key, 3)

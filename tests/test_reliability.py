@@ -196,11 +196,11 @@ def test_blown_up_envs_are_reset_and_kept_out_of_the_buffer(env2, env2_steps):
 def test_non_finite_updates_are_skipped_and_counted():
     sac = SAC(AgentConfig(), SLOTS)
     agent = sac.init(jax.random.key(0))
-    from tests.test_sac import batch
+    from tests.test_sac import batch, repeat
 
     data = batch(jax.random.key(1))
     data = data.replace(obs=data.obs.replace(blocks=data.obs.blocks.at[0, 0, 0].set(jnp.nan)))
-    new, metrics = sac.update_many(agent, lambda key: data, jax.random.key(2), 3)
+    new, metrics = sac.update_many(agent, repeat(data, 3), jax.random.key(2))
     assert float(metrics["skipped_updates"]) == 3
     jax.tree.map(np.testing.assert_array_equal, new.actor_params, agent.actor_params)
     assert bool(params_finite(new))

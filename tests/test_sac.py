@@ -42,6 +42,11 @@ def batch(key) -> Transition:
     )
 
 
+def repeat(data: Transition, n: int) -> Transition:
+    """`n` copies of a batch, stacked for `SAC.update_many` [n, B, ...]."""
+    return jax.tree.map(lambda x: jnp.broadcast_to(x, (n, *x.shape)), data)
+
+
 @pytest.mark.parametrize("arch", ["renn", "mlp"])
 def test_exploration(arch):
     obs = random_obs(jax.random.key(1), K, 2, 4000)
@@ -112,9 +117,31 @@ def test_critic_regresses_onto_rewards_without_discount():
     sac = SAC(AgentConfig(discount=0.0, learning_rate=3e-3, **SMALL), K)
     state = sac.init(jax.random.key(0))
     data = batch(jax.random.key(1))
-    state, first = sac.update_many(state, lambda key: data, jax.random.key(2), 1)
-    state, last = jax.jit(lambda s: sac.update_many(s, lambda key: data, jax.random.key(3), 150))(state)
+    state, first = sac.update_many(state, repeat(data, 1), jax.random.key(2))
+    state, last = jax.jit(lambda s: sac.update_many(s, repeat(data, 150), jax.random.key(3)))(state)
     assert float(last["critic_loss"]) < 0.1 * float(first["critic_loss"])
+
+
+def test_update_many_applies_its_batches_in_order():
+    sac = SAC(AgentConfig(learning_rate=3e-3, **SMALL), K)
+    state = sac.init(jax.random.key(0))
+    first, second = batch(jax.random.key(1)), batch(jax.random.key(2))
+    batches = jax.tree.map(lambda a, b: jnp.stack([a, b]), first, second)  # [2, B, ...]
+    key = jax.random.key(3)
+    many, metrics = jax.jit(sac.update_many)(state, batches, key)
+    update = jax.jit(sac.update)
+    key_first, key_second = jax.random.split(key)
+    one, metrics_first = update(state, first, key_first)
+    two, metrics_second = update(one, second, key_second)
+    jax.tree.map(
+        lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6), many.critic_params, two.critic_params
+    )
+    jax.tree.map(
+        lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6), many.actor_params, two.actor_params
+    )
+    expected_loss = (metrics_first["critic_loss"] + metrics_second["critic_loss"]) / 2
+    np.testing.assert_allclose(metrics["critic_loss"], expected_loss, rtol=1e-5)
+    assert not np.allclose(metrics_first["critic_loss"], metrics_second["critic_loss"])  # two different batches
 
 
 def reference_grads(sac: SAC, state, data: Transition, noise_next, noise_now):

@@ -16,7 +16,6 @@ devices, so every device keeps the same agent (`stackjax.parallel`).
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable
 
 import jax
 import jax.numpy as jnp
@@ -198,25 +197,18 @@ class SAC:
     def update_many(
         self,
         state: SACState,
-        sample: Callable[[jax.Array], Transition],
+        batches: Transition,
         key: jax.Array,
-        num_updates: int,
         train_actor: jax.Array | bool = True,
-        describe_batch: Callable[[Transition], dict] | None = None,
     ) -> tuple[SACState, dict]:
-        """`num_updates` scanned updates, each on a fresh batch `sample(key)` (a key of
-        each device's own); metrics are the mean over the updates, `skipped_updates`
-        their count. `describe_batch` adds metrics of each batch (every device's mean)."""
+        """One scanned update per batch of `batches` [U, B, ...]; metrics are the mean
+        over the updates, `skipped_updates` their count."""
+        num_updates = jax.tree.leaves(batches)[0].shape[0]
 
-        def body(state, key):
-            key_sample, key_update = jax.random.split(key)
-            batch = sample(parallel.device_key(key_sample, self.axis_name))
-            state, metrics = self.update(state, batch, key_update, train_actor)
-            if describe_batch is not None:
-                metrics |= parallel.mean(describe_batch(batch), self.axis_name)
-            return state, metrics
+        def body(state, batch_and_key):
+            return self.update(state, *batch_and_key, train_actor)
 
-        state, metrics = jax.lax.scan(body, state, jax.random.split(key, num_updates))
+        state, metrics = jax.lax.scan(body, state, (batches, jax.random.split(key, num_updates)))
         skipped = jnp.sum(metrics.pop("skipped_updates"))
         return state, jax.tree.map(jnp.mean, metrics) | {"skipped_updates": skipped}
 
