@@ -15,11 +15,11 @@ import pathlib
 import sys
 
 import jax
-from train_throughput import measure_training  # same directory
+from train_throughput import measure_training, training_config  # same directory
 
 from stackjax import parallel
 from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
-from stackjax.config import ARCHS, IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig, BufferConfig, TrainConfig
+from stackjax.config import ARCHS, IMPLS, MAX_BLOCKS, STEPS_PER_BLOCK, AgentConfig
 from stackjax.provenance import stamp, write_rows
 
 
@@ -59,20 +59,15 @@ def main(argv: list[str] | None = None) -> None:
     common = stamp()
     rows = []
     for devices in sorted(d for d in set(args.devices) if d <= visible):
-        config = TrainConfig(
-            blocks=args.blocks,
-            curriculum="direct",
-            num_envs=args.envs_per_device * devices,
-            batch_size=args.batch_per_device * devices,
-            updates_per_step=args.updates_per_step,
-            chunk_steps=args.chunk_steps,
-            seed=args.seed,
-            impl=args.impl,
-            devices=devices,
-            progress=False,
+        config = training_config(
+            args.blocks,
+            args.envs_per_device * devices,
+            args.batch_per_device * devices,
+            args.updates_per_step,
+            args.capacity_per_device * devices,
+            chunk_steps=args.chunk_steps, seed=args.seed, impl=args.impl, devices=devices,
             agent=AgentConfig(arch=args.arch),
-            buffer=BufferConfig(capacity=args.capacity_per_device * devices),
-        )
+        )  # fmt: skip
         mesh = parallel.make_mesh(devices) if devices > 1 else None
         measured = measure_training(config, args.timed_chunks, mesh)
         base = rows[0] if rows else None

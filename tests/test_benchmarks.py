@@ -1,3 +1,4 @@
+import dataclasses
 import importlib.util
 import json
 import pathlib
@@ -5,6 +6,8 @@ import subprocess
 import sys
 
 import pytest
+
+from stackjax.config import TrainConfig
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -117,6 +120,33 @@ def load_script(name):
     sys.modules[name] = module  # dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
+
+
+def test_train_throughput_measures_the_training_defaults_at_each_size(monkeypatch):
+    monkeypatch.syspath_prepend(str(ROOT / "benchmarks"))  # it imports env_throughput beside it
+    bench = load_script("train_throughput")
+    defaults = TrainConfig()
+    config = bench.training_config(3, 64, 512, 8, 100_000, seed=2)
+    sizes = (config.blocks, config.num_envs, config.batch_size, config.updates_per_step, config.seed)
+    assert sizes == (3, 64, 512, 8, 2) and config.curriculum == "direct"
+    # the recipe's relabelling and distractors stay; only the capacity changes
+    assert config.buffer == dataclasses.replace(defaults.buffer, capacity=100_000)
+    assert config.starts == defaults.starts and config.physics == defaults.physics
+    args = bench.Args()
+    grid = (args.num_envs, args.batch_sizes, args.updates_per_step, args.capacity)
+    assert grid == (
+        (defaults.num_envs,),
+        (defaults.batch_size,),
+        (defaults.updates_per_step,),
+        defaults.buffer.capacity,
+    )
+
+
+def test_train_throughput_refuses_bad_input():
+    script = ROOT / "benchmarks" / "train_throughput.py"
+    done = subprocess.run([sys.executable, str(script), "--batch-sizes", "0"], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 2
+    assert "--batch-sizes must be positive" in done.stderr and "Traceback" not in done.stderr
 
 
 @pytest.mark.parametrize(
