@@ -7,7 +7,9 @@ of blocks; an MLP only as many as it was trained on (those cells stay empty).
       --episodes 100 --out-dir experiments/results/zero_shot
 
 Writes `zero_shot.csv` (one row per policy and case), `zero_shot.json` (the same, with
-card, versions, date and command) and `zero_shot.png` (a heatmap of success) under --out-dir.
+card, versions, date and command) and `zero_shot.png` (a heatmap of success) under
+--out-dir, after every cell. The same command run again goes on where a run cut short
+stopped: cells already in --out-dir's JSON (same policy, case, episodes, seed) are kept.
 """
 
 from __future__ import annotations
@@ -56,10 +58,22 @@ class Args:
     """Where the CSV, JSON and PNG go."""
 
 
-def evaluate_grid(args: Args) -> list[dict]:
-    rows = []
+def evaluate_grid(args: Args, rows: list[dict]) -> list[dict]:
+    """Every policy on every case, in order; a cell already in `rows` (same policy,
+    case, episodes and seed) is kept, not played again. The outputs are rewritten after
+    each new cell, so a run cut short keeps what it measured."""
+    done = {cell_key(r) for r in rows}
     for checkpoint in args.checkpoints:
         for task, blocks in parse_cases(args.cases):
+            cell = {
+                "policy": str(checkpoint),
+                "task": task,
+                "blocks": blocks,
+                "episodes": args.episodes,
+                "seed": args.seed,
+            }
+            if cell_key(cell) in done:
+                continue
             try:
                 sac, agent, trained = load_policy(checkpoint, blocks)
             except ValueError as error:
@@ -68,10 +82,38 @@ def evaluate_grid(args: Args) -> list[dict]:
                 continue  # an MLP asked for more blocks than it has slots: no cell
             env = policy_env(sac, trained, task, blocks, args.episodes, args.impl)
             result = summarize(run_episodes(env, sac, agent, args.episodes, args.seed))
-            rows.append({"policy": str(checkpoint), "trained": stage_name(trained), "task": task,
-                         "blocks": blocks, "episodes": args.episodes, **result})  # fmt: skip
+            rows.append({**cell, "trained": stage_name(trained), **result})
             print(json.dumps(rows[-1]), flush=True)
+            write_outputs(rows, args)
     return rows
+
+
+def cell_key(row: dict) -> tuple:
+    return row["policy"], row["task"], row["blocks"], row["episodes"], row.get("seed")
+
+
+def earlier_rows(out_dir: pathlib.Path) -> list[dict]:
+    """The rows of an earlier run into the same --out-dir (none if it has no JSON)."""
+    path = out_dir / "zero_shot.json"
+    return json.loads(path.read_text())["rows"] if path.exists() else []
+
+
+def write_outputs(rows: list[dict], args: Args) -> None:
+    """The CSV, the JSON (with card, versions, date and command) and the heatmap of
+    every row so far, in the order of `args.cases`; policies in the order of the rows."""
+    args.out_dir.mkdir(parents=True, exist_ok=True)
+    # both goal-split columns always, blank where a case has no such episodes
+    split = ("success_table_goals", "success_lifted_goals")
+    fields = list(dict.fromkeys([*(key for row in rows for key in row if key not in split), *split]))
+    with (args.out_dir / "zero_shot.csv").open("w", newline="") as file:
+        writer = csv.DictWriter(file, fields, restval="")
+        writer.writeheader()
+        writer.writerows(rows)
+    record = {"rows": rows, **stamp()}
+    (args.out_dir / "zero_shot.json").write_text(json.dumps(record, indent=1) + "\n")
+    cases = list(dict.fromkeys([*args.cases, *(f"{r['task']}:{r['blocks']}" for r in rows)]))
+    policies = list(dict.fromkeys(r["policy"] for r in rows))
+    draw(rows, cases, policies, args.out_dir / "zero_shot.png")
 
 
 def stage_name(trained: dict) -> str:
@@ -79,7 +121,7 @@ def stage_name(trained: dict) -> str:
     return f"{trained['curriculum']}-{trained['agent']['arch']}-{trained['blocks']}"
 
 
-def draw(rows: list[dict], cases: tuple[str, ...], policies: list[str], path: pathlib.Path) -> None:
+def draw(rows: list[dict], cases: list[str], policies: list[str], path: pathlib.Path) -> None:
     """Success heatmap: a row per policy, a column per case; blank where not evaluated."""
     grid = np.full((len(policies), len(cases)), np.nan)
     for r in rows:
@@ -101,20 +143,9 @@ def draw(rows: list[dict], cases: tuple[str, ...], policies: list[str], path: pa
 def main(argv: list[str] | None = None) -> None:
     args = parse_or_exit(Args, argv, check=check)
     try:
-        rows = evaluate_grid(args)
+        evaluate_grid(args, earlier_rows(args.out_dir))
     except ValueError as error:
         exit_with_error(str(error), {"checkpoints", "cases"})
-    args.out_dir.mkdir(parents=True, exist_ok=True)
-    # both goal-split columns always, blank where a case has no such episodes
-    split = ("success_table_goals", "success_lifted_goals")
-    fields = list(dict.fromkeys([*(key for row in rows for key in row if key not in split), *split]))
-    with (args.out_dir / "zero_shot.csv").open("w", newline="") as file:
-        writer = csv.DictWriter(file, fields, restval="")
-        writer.writeheader()
-        writer.writerows(rows)
-    record = {"rows": rows, **stamp()}
-    (args.out_dir / "zero_shot.json").write_text(json.dumps(record, indent=1) + "\n")
-    draw(rows, args.cases, [str(c) for c in args.checkpoints], args.out_dir / "zero_shot.png")
 
 
 def check(args: Args) -> None:

@@ -63,10 +63,14 @@ def test_attention_maps_script_draws_frames_and_row_stochastic_matrices(checkpoi
     assert (out / "attention.png").stat().st_size > 20_000
 
 
-def test_zero_shot_script_evaluates_every_policy_on_every_case(checkpoint, tmp_path):
+def test_zero_shot_script_evaluates_every_policy_on_every_case(checkpoint, tmp_path, capsys):
     out = tmp_path / "out"
     cases = ["tower:2", "pyramid:3"]  # the policy has 2 block slots: 3 is zero-shot
-    zero_shot.main([str(checkpoint), "--cases", *cases, "--episodes", "4", "--out-dir", str(out)])  # as in the notebook
+    zero_shot.main([str(checkpoint), "--cases", cases[0], "--episodes", "4", "--out-dir", str(out)])
+    assert [json.loads(line)["task"] for line in capsys.readouterr().out.splitlines()] == ["tower"]
+    # run again with both cases (as in the notebook): it goes on from the first cell
+    zero_shot.main([str(checkpoint), "--cases", *cases, "--episodes", "4", "--out-dir", str(out)])
+    assert [json.loads(line)["task"] for line in capsys.readouterr().out.splitlines()] == ["pyramid"]
     with (out / "zero_shot.csv").open() as file:
         rows = list(csv.DictReader(file))
     assert [f"{r['task']}:{r['blocks']}" for r in rows] == cases
