@@ -133,12 +133,8 @@ def test_update_many_applies_its_batches_in_order():
     key_first, key_second = jax.random.split(key)
     one, metrics_first = update(state, first, key_first)
     two, metrics_second = update(one, second, key_second)
-    jax.tree.map(
-        lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6), many.critic_params, two.critic_params
-    )
-    jax.tree.map(
-        lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6), many.actor_params, two.actor_params
-    )
+    close = lambda a, b: np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-6)
+    jax.tree.map(close, (many.critic_params, many.actor_params), (two.critic_params, two.actor_params))
     expected_loss = (metrics_first["critic_loss"] + metrics_second["critic_loss"]) / 2
     np.testing.assert_allclose(metrics["critic_loss"], expected_loss, rtol=1e-5)
     assert not np.allclose(metrics_first["critic_loss"], metrics_second["critic_loss"])  # two different batches
