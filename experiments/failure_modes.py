@@ -56,7 +56,7 @@ def run_case(checkpoint: pathlib.Path, case: str, episodes: int, seed: int, impl
     return {"case": case, "episodes": episodes, "counts": counts}
 
 
-def draw(rows: list[dict], path: pathlib.Path) -> None:
+def draw(rows: list[dict], checkpoint: pathlib.Path, path: pathlib.Path) -> None:
     """Grouped bars: the fraction of episodes in each failure mode, one colour per case."""
     fig, ax = plt.subplots(figsize=(9, 4))
     width = 0.8 / len(rows)
@@ -65,7 +65,7 @@ def draw(rows: list[dict], path: pathlib.Path) -> None:
         ax.bar([x + i * width for x in range(len(MODES))], fractions, width, label=row["case"])
     ax.set_xticks([x + width * (len(rows) - 1) / 2 for x in range(len(MODES))])
     ax.set_xticklabels([m.replace("_", " ") for m in MODES], rotation=15, fontsize=8)
-    ax.set(ylabel="fraction of episodes", title="failure modes")
+    ax.set(ylabel="fraction of episodes", title=f"failure modes of {checkpoint}")
     ax.legend(fontsize=8)
     save_figure(fig, path)
 
@@ -84,7 +84,7 @@ def main(argv: list[str] | None = None) -> None:
         writer.writerow(["case", "episodes", "success", *MODES])
         for row in rows:
             writer.writerow([row["case"], row["episodes"], *(row["counts"][m] for m in ("success", *MODES))])
-    draw(rows, args.out_dir / "failure_modes.png")
+    draw(rows, args.checkpoint, args.out_dir / "failure_modes.png")
     for row in rows:
         print(json.dumps(row))
 

@@ -10,7 +10,15 @@ Each failed episode gets the first mode that fits, in this order:
   `TOPPLE_STEPS` steps (the tower came down), and the episode ended below its best;
 - `oscillation_without_progress`: no fall and no topple; the placed count rose and fell
   `OSCILLATION_CHANGES` times or more in the episode's second half without completing;
-- `other`: none of these (e.g. nothing placed at all).
+
+and two modes of ours, which the appendix does not name but which hold most of the
+remaining failures of a policy one or two blocks above its training (the tower-4 policy
+on tower 6, `experiments/results/LOG.md`, twenty-seventh session):
+- `still_stacking_at_end`: the episode reached its best count first in its second half
+  and ended there: it was still building when time ran out;
+- `stalled`: the placed count did not change in the second half: the policy stopped
+  short of the goal (e.g. the gripper parked at a bound of its reach);
+- `other`: none of these (e.g. a block knocked off the top late, without a topple).
 """
 
 from __future__ import annotations
@@ -24,6 +32,8 @@ MODES = (
     "off_table_during_stacking",
     "no_time_after_topple",
     "oscillation_without_progress",
+    "still_stacking_at_end",
+    "stalled",
     "other",
 )
 TOPPLE_DROP = 2  # placed blocks lost at once
@@ -44,9 +54,15 @@ def classify(block_pos: np.ndarray, placed: np.ndarray, mask: np.ndarray) -> str
     window_best = np.array([placed[max(0, t - TOPPLE_STEPS) : t + 1].max() for t in range(len(placed))])
     if np.any(window_best - placed >= TOPPLE_DROP) and placed[-1] < best_before[-1]:
         return "no_time_after_topple"
-    second_half = placed[len(placed) // 2 :]
-    if np.count_nonzero(np.diff(second_half)) >= OSCILLATION_CHANGES:
+    half = len(placed) // 2
+    changes = np.count_nonzero(np.diff(placed[half:]))  # ups and downs in the second half
+    if changes >= OSCILLATION_CHANGES:
         return "oscillation_without_progress"
+    best_first_reached = int(np.argmax(placed == placed.max()))
+    if best_first_reached >= half and placed[-1] == placed.max():
+        return "still_stacking_at_end"
+    if changes == 0:
+        return "stalled"
     return "other"
 
 

@@ -339,7 +339,7 @@ def test_failure_modes_by_goal_split_table_and_lifted_goals():
     split = two_cube_probe.failure_modes_by_goal(result)
     assert split["table_goals"]["success"] == 1 and split["table_goals"]["off_table_during_stacking"] == 1
     assert sum(split["table_goals"].values()) == 2
-    assert split["lifted_goals"]["other"] == 1 and sum(split["lifted_goals"].values()) == 1
+    assert split["lifted_goals"]["stalled"] == 1 and sum(split["lifted_goals"].values()) == 1
     assert set(two_cube_probe.failure_modes_by_goal({**result, "lifted_goal": np.zeros(3, bool)})) == {"table_goals"}
 
 

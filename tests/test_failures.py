@@ -34,9 +34,14 @@ def steps(*segments):
         (steps((0, 10), (1, 50)), 30, "off_table_during_stacking"),
         (steps((0, 10), (1, 10), (2, 12), (0, 10), (1, 18)), None, "no_time_after_topple"),
         (steps((0, 30), (1, 5), (0, 5), (1, 5), (0, 5), (1, 10)), None, "oscillation_without_progress"),
-        (steps((0, 60)), None, "other"),
+        # the first block placed late in the episode, and still there at the end
+        (steps((0, 40), (1, 20)), None, "still_stacking_at_end"),
+        (steps((0, 5), (1, 55)), None, "stalled"),
+        (steps((0, 60)), None, "stalled"),
         # toppled, then rebuilt to its best before the end: not short of time
         (steps((0, 10), (2, 10), (0, 3), (1, 10), (2, 27)), None, "other"),
+        # the top block lost late, no topple: the best came early, the count moved once
+        (steps((0, 10), (1, 10), (2, 35), (1, 5)), None, "other"),
     ],
 )
 def test_each_mode_is_recognised(placed, fall_at, mode):
@@ -54,4 +59,4 @@ def test_counts_cover_every_episode_and_successes():
     }
     counts = failure_modes(result)
     assert set(counts) == {"success", *MODES}
-    assert counts == {**dict.fromkeys(counts, 0), "other": 1, "off_table_during_stacking": 1, "success": 1}
+    assert counts == {**dict.fromkeys(counts, 0), "stalled": 1, "off_table_during_stacking": 1, "success": 1}
