@@ -29,7 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
 from stackjax.config import Impl, parse_cases  # noqa: E402
-from stackjax.evaluate import load_policy, policy_env, run_episodes, summarize  # noqa: E402
+from stackjax.evaluate import checkpoint_progress, load_policy, policy_env, run_episodes, summarize  # noqa: E402
 from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
@@ -82,7 +82,13 @@ def evaluate_grid(args: Args, rows: list[dict]) -> list[dict]:
                 continue  # an MLP asked for more blocks than it has slots: no cell
             env = policy_env(sac, trained, task, blocks, args.episodes, args.impl)
             result = summarize(run_episodes(env, sac, agent, args.episodes, args.seed))
-            rows.append({**cell, "trained": stage_name(trained), **result})
+            progress = checkpoint_progress(checkpoint)
+            trained_on = {
+                "trained": stage_name(trained),
+                "last_stage_passed": progress["last_stage_passed"],
+                "checkpoint_env_steps": progress["env_steps"],
+            }
+            rows.append({**cell, **trained_on, **result})
             print(json.dumps(rows[-1]), flush=True)
             write_outputs(rows, args)
     return rows
@@ -117,7 +123,8 @@ def write_outputs(rows: list[dict], args: Args) -> None:
 
 
 def stage_name(trained: dict) -> str:
-    """What a checkpoint was trained on: its curriculum and final block count."""
+    """The run a checkpoint comes from: its curriculum, architecture and final block
+    count (how far it got is `checkpoint_progress`)."""
     return f"{trained['curriculum']}-{trained['agent']['arch']}-{trained['blocks']}"
 
 

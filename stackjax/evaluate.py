@@ -224,6 +224,19 @@ def load_policy(checkpoint: pathlib.Path, num_blocks: int) -> tuple[SAC, SACStat
     return sac, agent, trained
 
 
+def checkpoint_progress(checkpoint: pathlib.Path) -> dict:
+    """Where training stood at a checkpoint (as `load_policy` finds it): its env steps
+    and the last curriculum stage it passed (None before the first)."""
+    directory, step = _checkpoint_location(checkpoint)
+    checkpointer = Checkpointer(directory)
+    try:
+        progress = checkpointer.restore_meta(step)["progress"]
+    finally:
+        checkpointer.close()
+    passed = progress["stages"]
+    return {"env_steps": progress["env_steps"], "last_stage_passed": passed[-1]["name"] if passed else None}
+
+
 def _checkpoint_location(path: pathlib.Path) -> tuple[pathlib.Path, int | None]:
     path = pathlib.Path(path)
     if (path / "checkpoints").is_dir():

@@ -75,6 +75,8 @@ def test_zero_shot_script_evaluates_every_policy_on_every_case(checkpoint, tmp_p
         rows = list(csv.DictReader(file))
     assert [f"{r['task']}:{r['blocks']}" for r in rows] == cases
     assert all(0.0 <= float(r["success_rate"]) <= 1.0 and r["trained"] == "direct-renn-2" for r in rows)
+    # how far the run got: one chunk of env steps, no stage passed (blank in the CSV)
+    assert all(r["checkpoint_env_steps"] == str(NUM_ENVS * CHUNK_STEPS) and r["last_stage_passed"] == "" for r in rows)
     # towers and pyramids always stack a goal above the table
     assert all(r["success_table_goals"] == "" and r["success_lifted_goals"] == r["success_rate"] for r in rows)
     assert {"device", "date", "versions", "command"} <= set(json.loads((out / "zero_shot.json").read_text()))
