@@ -5,7 +5,8 @@ and 7 (or any TASK:BLOCKS cases), sort every failed episode into a mode
   python experiments/failure_modes.py --checkpoint checkpoints/tower6 --cases tower:6 tower:7 \
       --episodes 100 --out-dir experiments/results/failure_modes
 
-Writes `failure_modes.json` (counts per case, with card, versions, date and command),
+Writes `failure_modes.json` (counts per case and every episode's mode, final and
+highest placed count, with card, versions, date and command),
 `failure_modes.csv` and `failure_modes.png` under --out-dir.
 """
 
@@ -18,6 +19,7 @@ import pathlib
 import sys
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
@@ -25,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
 from stackjax.config import Impl, parse_case, parse_cases  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes  # noqa: E402
-from stackjax.failures import MODES, failure_modes  # noqa: E402
+from stackjax.failures import MODES, episode_modes, failure_modes  # noqa: E402
 from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
@@ -52,8 +54,13 @@ def run_case(checkpoint: pathlib.Path, case: str, episodes: int, seed: int, impl
     task, blocks = parse_case(case)
     sac, agent, trained = load_policy(checkpoint, blocks)
     env = policy_env(sac, trained, task, blocks, episodes, impl)
-    counts = failure_modes(run_episodes(env, sac, agent, episodes, seed, record=True))
-    return {"case": case, "episodes": episodes, "counts": counts}
+    result = run_episodes(env, sac, agent, episodes, seed, record=True)
+    placed = np.asarray(result["placed"])  # [T, E] after each step
+    outcomes = [
+        {"mode": mode, "placed_at_end": int(placed[-1, e]), "most_placed": int(placed[:, e].max())}
+        for e, mode in enumerate(episode_modes(result))
+    ]
+    return {"case": case, "episodes": episodes, "counts": failure_modes(result), "outcomes": outcomes}
 
 
 def draw(rows: list[dict], checkpoint: pathlib.Path, path: pathlib.Path) -> None:
@@ -86,7 +93,7 @@ def main(argv: list[str] | None = None) -> None:
             writer.writerow([row["case"], row["episodes"], *(row["counts"][m] for m in ("success", *MODES))])
     draw(rows, args.checkpoint, args.out_dir / "failure_modes.png")
     for row in rows:
-        print(json.dumps(row))
+        print(json.dumps({k: v for k, v in row.items() if k != "outcomes"}))
 
 
 def check(args: Args) -> None:

@@ -41,8 +41,11 @@ def test_failure_modes_script_writes_counts_csv_and_chart(checkpoint, tmp_path):
         ["--checkpoint", str(checkpoint), "--cases", "tower:2", "--episodes", "4", "--out-dir", str(out)]
     )
     record = json.loads((out / "failure_modes.json").read_text())
-    counts = record["rows"][0]["counts"]
+    counts, outcomes = record["rows"][0]["counts"], record["rows"][0]["outcomes"]
     assert sum(counts.values()) == 4 and set(counts) == {"success", *MODES}
+    # one outcome per episode, agreeing with the counts; at most 2 cubes placed of 2
+    assert sorted(o["mode"] for o in outcomes) == sorted(m for m, n in counts.items() for _ in range(n))
+    assert all(0 <= o["placed_at_end"] <= o["most_placed"] <= 2 for o in outcomes)
     assert {"device", "date", "versions", "command"} <= set(record)
     with (out / "failure_modes.csv").open() as file:
         assert [r["case"] for r in csv.DictReader(file)] == ["tower:2"]
