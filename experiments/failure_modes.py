@@ -27,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
 from stackjax.config import Impl, parse_case, parse_cases  # noqa: E402
 from stackjax.evaluate import load_policy, policy_env, run_episodes  # noqa: E402
-from stackjax.failures import MODES, episode_modes, failure_modes  # noqa: E402
+from stackjax.failures import MODES, count_modes, episode_modes  # noqa: E402
 from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
 
@@ -56,11 +56,12 @@ def run_case(checkpoint: pathlib.Path, case: str, episodes: int, seed: int, impl
     env = policy_env(sac, trained, task, blocks, episodes, impl)
     result = run_episodes(env, sac, agent, episodes, seed, record=True)
     placed = np.asarray(result["placed"])  # [T, E] after each step
+    modes = episode_modes(result)
     outcomes = [
         {"mode": mode, "placed_at_end": int(placed[-1, e]), "most_placed": int(placed[:, e].max())}
-        for e, mode in enumerate(episode_modes(result))
+        for e, mode in enumerate(modes)
     ]
-    return {"case": case, "episodes": episodes, "counts": failure_modes(result), "outcomes": outcomes}
+    return {"case": case, "episodes": episodes, "counts": count_modes(modes), "outcomes": outcomes}
 
 
 def draw(rows: list[dict], checkpoint: pathlib.Path, path: pathlib.Path) -> None:

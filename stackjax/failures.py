@@ -77,10 +77,15 @@ def episode_modes(result: dict) -> list[str]:
     ]
 
 
+def count_modes(modes: list[str]) -> dict[str, int]:
+    """Counts of every mode (and "success") in episode outcomes (`episode_modes`)."""
+    counts = dict.fromkeys(("success", *MODES), 0)
+    for mode in modes:
+        counts[mode] += 1
+    return counts
+
+
 def failure_modes(result: dict) -> dict[str, int]:
     """Counts of every mode (and "success") over the episodes of an evaluator's output
     recorded with `record=True`."""
-    counts = dict.fromkeys(("success", *MODES), 0)
-    for mode in episode_modes(result):
-        counts[mode] += 1
-    return counts
+    return count_modes(episode_modes(result))
