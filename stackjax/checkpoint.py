@@ -12,12 +12,16 @@ Crash safety comes from orbax: a checkpoint is written to a temporary directory 
 renamed when complete, so a process killed mid-save leaves no half-written step
 (leftovers are cleaned up on the next start). A step that still fails to restore
 (truncated or corrupted files, non-finite parameters) is skipped for the one before.
+
+Besides the newest few, every step the trainer marks (where a curriculum stage ended:
+the policy that passed it) is kept for good.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import pathlib
+from collections.abc import Iterable
 
 import jax
 import jax.numpy as jnp
@@ -28,22 +32,40 @@ from stackjax.agent.sac import SACState, params_finite
 LEGACY_FIELD = "eval_actor_params"  # the agent field that checkpoints before 2026-12-19 lack
 
 
+@dataclasses.dataclass
+class _KeepSteps(ocp.checkpoint_managers.PreservationPolicy):
+    """Preserves the checkpoints whose step is in `steps` (a set the owner updates)."""
+
+    steps: set[int]
+
+    def should_preserve(self, checkpoints, *, context) -> list[bool]:
+        return [checkpoint.step in self.steps for checkpoint in checkpoints]
+
+
 class Checkpointer:
-    """Saves under `directory`, step = env steps so far; keeps the newest `max_to_keep`.
+    """Saves under `directory`, step = env steps so far; keeps the newest `max_to_keep`
+    and every step passed to `save` in `keep`.
     `writer`: this process trains (and may clean up after a crashed save)."""
 
     def __init__(self, directory: pathlib.Path, max_to_keep: int = 3, writer: bool = False):
         self.directory = pathlib.Path(directory).absolute()
+        self._kept: set[int] = set()
+        keep = ocp.checkpoint_managers.AnyPreservationPolicy(
+            [ocp.checkpoint_managers.LatestN(max_to_keep), _KeepSteps(self._kept)]
+        )
         # Only the training process cleans up a crashed save's leftovers: a reader
         # (evaluate, a test) must not delete the temporary directory of a save in flight.
-        options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=True, cleanup_tmp_directories=writer)
+        options = ocp.CheckpointManagerOptions(preservation_policy=keep, create=True, cleanup_tmp_directories=writer)
         handlers = {"state": ocp.StandardCheckpointHandler(), "meta": ocp.JsonCheckpointHandler()}
         self._manager = ocp.CheckpointManager(self.directory, options=options, item_handlers=handlers)
 
     def latest_step(self) -> int | None:
         return self._manager.latest_step()
 
-    def save(self, step: int, agent: SACState, key: jax.Array, meta: dict) -> None:
+    def save(self, step: int, agent: SACState, key: jax.Array, meta: dict, keep: Iterable[int] = ()) -> None:
+        """Save `step`. The steps in `keep` outlive the rotation from now on; pass the
+        run's whole list each time, since a resumed run's Checkpointer knows none."""
+        self._kept.update(keep)
         state = {"agent": agent, "key": jax.random.key_data(key)}
         args = ocp.args.Composite(state=ocp.args.StandardSave(state), meta=ocp.args.JsonSave(meta))
         self._manager.save(step, args=args, force=True)

@@ -486,7 +486,8 @@ class _Run:
             return
         self.progress.wall_s = self.wall()
         meta = {"progress": dataclasses.asdict(self.progress), "config": config_to_dict(self.config), "date": utc_now()}
-        self.checkpointer.save(self.progress.env_steps, self.agent, self.key, meta)
+        stage_ends = [stage["env_steps"] for stage in self.progress.stages]  # each stage's passing policy
+        self.checkpointer.save(self.progress.env_steps, self.agent, self.key, meta, keep=stage_ends)
 
     def _log(self, kind: str, stage: Stage, **fields) -> None:
         p = self.progress

@@ -217,7 +217,8 @@ def test_progress_of_a_checkpoint_older_than_the_plateau_counters_loads():
 
 def test_a_run_moves_on_at_each_plateau_and_counts_anew_in_every_stage(tmp_path, monkeypatch):
     """Evaluations scripted at 30 %: with patience 2, each stage but the last ends at its
-    third evaluation, and the last goes on until the budget ends."""
+    third evaluation, and the last goes on until the budget ends. Every chunk saves a
+    checkpoint; the rotation keeps the newest three and, across a resume, each stage's end."""
     chunk = NUM_ENVS * CHUNK_STEPS
     monkeypatch.setattr(train_lib, "summarize", lambda result: {"success_rate": 0.3})
     config = tiny_config(
@@ -229,6 +230,13 @@ def test_a_run_moves_on_at_each_plateau_and_counts_anew_in_every_stage(tmp_path,
         ("pick_and_place-1", "plateau", 3 * chunk), ("pick_and_place-2", "plateau", 6 * chunk),
     ]  # fmt: skip
     assert summary["stage"] == "tower-2" and not summary["done"] and summary["env_steps"] == 8 * chunk
+
+    def kept():
+        return sorted(int(p.name) for p in (tmp_path / "run" / "checkpoints").iterdir() if p.name.isdigit())
+
+    assert kept() == [3 * chunk, 6 * chunk, 7 * chunk, 8 * chunk]
+    train_lib.train(dataclasses.replace(config, resume=True, total_steps=11 * chunk), make_env=reach_envs)
+    assert kept() == [3 * chunk, 6 * chunk, 9 * chunk, 10 * chunk, 11 * chunk]
 
 
 def test_stop_at_threshold_off_keeps_the_last_stage_going():
