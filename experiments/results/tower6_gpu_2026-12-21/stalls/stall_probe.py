@@ -8,12 +8,17 @@ Prints, per such episode at its last step: which cube sits on the base goal (its
 another, none), whether a cube is held off the table near the fingers, the gripper
 height and distance to the base goal, the finger joints' sum, and the cube nearest the
 gripper: its distance (and in the plane), its place in the tower (0: the base), whether
-it is placed, and how far in the plane its nearest other cube stands.
+it is placed, and how far in the plane its nearest other cube stands. And what the
+critic (min of the twin Qs) makes of that last observation: the averaged actor's action
+(what evaluation plays), "lift and open" (up at full speed, fingers open) and the best
+and median of 4,096 uniform random actions, with the share of those the actor beats.
 """
 
 import json
 import sys
 
+import jax
+import jax.numpy as jnp
 import numpy as np
 
 from stackjax.env.reward import DELTA
@@ -29,6 +34,21 @@ placed = np.asarray(result["placed"])  # [T, E]
 block_pos = np.asarray(result["block_pos"])  # [T, E, K, 3] after each step
 robot = np.asarray(result["obs"].robot)  # [T, E, 10] before each step
 goals, masks = np.asarray(result["goals"]), np.asarray(result["masks"])  # [E, K, 3], [E, K]
+RANDOM = 4096
+random_actions = jax.random.uniform(jax.random.key(0), (RANDOM, 4), minval=-1.0, maxval=1.0)
+lift_open = jnp.array([0.0, 0.0, 1.0, 1.0])
+
+
+@jax.jit
+def critic_view(obs):
+    """Min-Q [R + 2] of one observation under the random actions, lift-and-open and
+    the averaged actor's deterministic action."""
+    played = sac.act(agent, obs, None, deterministic=True, evaluation=True)
+    actions = jnp.concatenate([random_actions, lift_open[None], played[None]])  # [R + 2, 4]
+    batch = jax.tree.map(lambda x: jnp.broadcast_to(x, (len(actions), *x.shape)), sac.normalize(agent, obs))
+    return jnp.min(sac.networks.critic.apply(agent.critic_params, batch, actions), axis=0)
+
+
 rows = []
 for e, mode in enumerate(modes):
     if mode != "stalled" or placed[-1, e] > 1:
@@ -42,6 +62,8 @@ for e, mode in enumerate(modes):
     held = [k for k in active if pos[k, 2] > rest_z + 0.01 and np.linalg.norm(pos[k] - grip) < 0.04]
     order = list(active[np.argsort(goals[e, active, 2])])  # cubes from the base up
     nearest = min(active, key=lambda k: np.linalg.norm(pos[k] - grip))
+    q = np.asarray(critic_view(jax.tree.map(lambda x, e=e: x[-1, e], result["obs"])))
+    q_random, q_lift, q_actor = q[:RANDOM], q[RANDOM], q[RANDOM + 1]
     rows.append(
         {
             "episode": e,
@@ -58,6 +80,11 @@ for e, mode in enumerate(modes):
                 float(min(np.linalg.norm(pos[k, :2] - pos[nearest, :2]) for k in active if k != nearest)) * 100, 1
             ),
             "nearest_cube_placed": bool(np.linalg.norm(pos[nearest] - goals[e, nearest]) <= DELTA),
+            "q_actor": round(float(q_actor), 2),
+            "q_lift_open": round(float(q_lift), 2),
+            "q_random_best": round(float(q_random.max()), 2),
+            "q_random_median": round(float(np.median(q_random)), 2),
+            "actor_beats_random": round(float(np.mean(q_actor > q_random)), 3),
         }
     )
 for row in rows:
