@@ -11,7 +11,9 @@
 # with carry [".whl", "gpu_carry"] (`../shared/gpu/fetch-wheels.sh tyro==1.0.17
 # docstring-parser==0.17.0 typeguard==4.4.4 tensorboardX==2.6.5` fills .whl/). Unpack
 # run.tgz here with `tar -xzf run.tgz` (it holds run/); copy it to gpu_carry/run.tgz
-# before the next call if the machine may have gone cold. WHEELS=none skips the install.
+# before the next call if the machine may have gone cold. WHEELS=none skips the install;
+# SEGMENT_ROOT (default /tmp/segment) and CARRIED (default gpu_carry/run.tgz) let several
+# runs share one call, each with its own OUT.
 set -uo pipefail
 [ $# -ge 1 ] || { echo "usage: MINUTES=8.4 bash experiments/gpu_train_segment.sh START_RUN_DIR [flags...]" >&2; exit 2; }
 start=$1
@@ -25,12 +27,13 @@ export PYTHONUNBUFFERED=1
 out=${OUT:?the device tool sets OUT}
 seg=${SEGMENT_ROOT:-/tmp/segment}
 run=$seg/run
+carried=${CARRIED:-gpu_carry/run.tgz}
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv 2>/dev/null | tee "$out/card.txt"
 python3 -c "import jax; from stackjax.provenance import versions; print(jax.devices(), versions())" | tee -a "$out/card.txt"
 if [ -d "$run" ]; then
   echo "run kept on the warm machine"
-elif [ -f gpu_carry/run.tgz ]; then
-  mkdir -p "$seg" && tar -xzf gpu_carry/run.tgz -C "$seg" && echo "run from gpu_carry/run.tgz"
+elif [ -f "$carried" ]; then
+  mkdir -p "$seg" && tar -xzf "$carried" -C "$seg" && echo "run from $carried"
 else
   mkdir -p "$seg" && cp -r "$start" "$run" && echo "run from $start"
 fi
