@@ -240,7 +240,9 @@ class AgentConfig:
     mlp_size: int = 256
     """Width of the 4 hidden layers of the MLP baseline."""
     learning_rate: float = 3e-4
-    """Adam learning rate of actor and critics."""
+    """Adam learning rate of actor and critics. Tower 6 passed at 1e-4 (resumed at 21.24M)
+    where 3e-4 kept its evaluations swinging between 0 and 40 % (experiments/results/LOG.md,
+    thirtieth session); the earlier stages trained at 3e-4."""
     alpha_learning_rate: float = 1e-3
     """Adam learning rate of the entropy temperature."""
     init_alpha: float = 1.0
