@@ -28,7 +28,7 @@ matplotlib.use("Agg")  # files only, no display
 import matplotlib.pyplot as plt  # noqa: E402
 
 from stackjax.cli import exit_with_error, parse_or_exit, require_not_file, require_positive  # noqa: E402
-from stackjax.config import Impl, parse_cases  # noqa: E402
+from stackjax.config import TASKS, Impl, parse_cases  # noqa: E402
 from stackjax.evaluate import checkpoint_progress, load_policy, policy_env, run_episodes, summarize  # noqa: E402
 from stackjax.plot import save_figure  # noqa: E402
 from stackjax.provenance import stamp  # noqa: E402
@@ -105,8 +105,9 @@ def earlier_rows(out_dir: pathlib.Path) -> list[dict]:
 
 
 def write_outputs(rows: list[dict], args: Args) -> None:
-    """The CSV, the JSON (with card, versions, date and command) and the heatmap of
-    every row so far, in the order of `args.cases`; policies in the order of the rows."""
+    """The CSV and the JSON (with card, versions, date and command) of every row so far,
+    in the order played, and their heatmap: cases by task and block count (whatever
+    order the invocations asked for them in), policies in the order of the rows."""
     args.out_dir.mkdir(parents=True, exist_ok=True)
     # both goal-split columns always, blank where a case has no such episodes
     split = ("success_table_goals", "success_lifted_goals")
@@ -117,9 +118,15 @@ def write_outputs(rows: list[dict], args: Args) -> None:
         writer.writerows(rows)
     record = {"rows": rows, **stamp()}
     (args.out_dir / "zero_shot.json").write_text(json.dumps(record, indent=1) + "\n")
-    cases = list(dict.fromkeys([*args.cases, *(f"{r['task']}:{r['blocks']}" for r in rows)]))
+    cases = heatmap_columns(rows, args.cases)
     policies = list(dict.fromkeys(r["policy"] for r in rows))
     draw(rows, cases, policies, args.out_dir / "zero_shot.png")
+
+
+def heatmap_columns(rows: list[dict], cases: tuple[str, ...]) -> list[str]:
+    """The TASK:BLOCKS cases of `rows` and `cases`, by task (as in TASKS), then block count."""
+    played = {(r["task"], r["blocks"]) for r in rows} | set(parse_cases(cases))
+    return [f"{task}:{blocks}" for task, blocks in sorted(played, key=lambda c: (TASKS.index(c[0]), c[1]))]
 
 
 def stage_name(trained: dict) -> str:

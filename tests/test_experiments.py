@@ -86,6 +86,12 @@ def test_zero_shot_script_evaluates_every_policy_on_every_case(checkpoint, tmp_p
     assert (out / "zero_shot.png").stat().st_size > 10_000
 
 
+def test_zero_shot_heatmap_orders_cases_by_task_then_blocks_whatever_the_invocations_asked():
+    rows = [{"task": "pyramid", "blocks": 6}, {"task": "tower", "blocks": 7}, {"task": "multi_tower", "blocks": 4}]
+    columns = zero_shot.heatmap_columns(rows, ("tower:9", "pyramid:3", "tower:7"))
+    assert columns == ["tower:7", "tower:9", "multi_tower:4", "pyramid:3", "pyramid:6"]
+
+
 @pytest.mark.parametrize("script", ["failure_modes", "zero_shot"])
 def test_experiment_scripts_refuse_a_bad_case_with_one_line(script, checkpoint, tmp_path, capsys):
     module = {"failure_modes": failure_modes, "zero_shot": zero_shot}[script]
