@@ -30,6 +30,7 @@ import shutil
 import subprocess
 import sys
 
+from stackjax.checkpoint import saved_steps
 from stackjax.cli import parse_or_exit, require_not_file, require_positive
 from stackjax.logger import read_metrics
 from stackjax.plot import plot_runs
@@ -84,8 +85,7 @@ def launch(name: str, flags: list[str], args: Args, count: int) -> subprocess.Po
 
 def newest_checkpoint(run_dir: pathlib.Path) -> int | None:
     """Env steps of the newest checkpoint under `run_dir`, None if it has none."""
-    steps = [int(p.name) for p in (run_dir / "checkpoints").glob("*") if p.name.isdigit()]
-    return max(steps, default=None)
+    return max(saved_steps(run_dir / "checkpoints"), default=None)
 
 
 def summarise(name: str, flags: list[str], run_dir: pathlib.Path, returncode: int, after: int = 0) -> dict:

@@ -42,6 +42,14 @@ class _KeepSteps(ocp.checkpoint_managers.PreservationPolicy):
         return [checkpoint.step in self.steps for checkpoint in checkpoints]
 
 
+def saved_steps(directory: pathlib.Path) -> list[int]:
+    """The complete checkpoint steps under `directory` (a run's checkpoints/), oldest
+    first, from the folder names alone: orbax renames a step to its number once the
+    save is complete, so this never opens a save in flight. [] if there is none."""
+    directory = pathlib.Path(directory)
+    return sorted(int(p.name) for p in directory.iterdir() if p.name.isdigit()) if directory.is_dir() else []
+
+
 class Checkpointer:
     """Saves under `directory`, step = env steps so far; keeps the newest `max_to_keep`
     and every step passed to `save` in `keep`.

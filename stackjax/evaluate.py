@@ -27,7 +27,7 @@ import jax
 import numpy as np
 
 from stackjax.agent.sac import SAC, SACState
-from stackjax.checkpoint import Checkpointer
+from stackjax.checkpoint import Checkpointer, saved_steps
 from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import MAX_BLOCKS, TASKS, AgentConfig, EnvConfig, Impl, PhysicsConfig, Task
 from stackjax.env.goals import has_lifted_goal
@@ -243,7 +243,7 @@ def _checkpoint_location(path: pathlib.Path) -> tuple[pathlib.Path, int | None]:
         path = path / "checkpoints"
     if path.name.isdigit() and path.is_dir():
         return path.parent, int(path.name)
-    if not path.is_dir() or not any(p.name.isdigit() for p in path.iterdir()):
+    if not saved_steps(path):
         raise ValueError(f"checkpoint: no checkpoint in {path}")
     return path, None
 

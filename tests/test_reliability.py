@@ -25,7 +25,7 @@ from stackjax import plot as plot_lib
 from stackjax import scripted as scripted_lib
 from stackjax import train as train_lib
 from stackjax.agent.sac import SAC, params_finite
-from stackjax.checkpoint import Checkpointer
+from stackjax.checkpoint import Checkpointer, saved_steps
 from stackjax.config import AgentConfig, BufferConfig
 from stackjax.her import make_her_buffer
 from stackjax.logger import read_metrics
@@ -55,11 +55,15 @@ def train_records(run_dir):
 
 
 def latest_step(run_dir):
-    """The newest complete checkpoint step, read from the directory names alone (orbax
-    renames a step to its number once complete), so polling never touches a save."""
-    directory = run_dir / "checkpoints"
-    steps = [int(p.name) for p in directory.iterdir() if p.name.isdigit()] if directory.is_dir() else []
-    return max(steps, default=None)
+    """The newest complete checkpoint step; polling never touches a save in flight."""
+    return max(saved_steps(run_dir / "checkpoints"), default=None)
+
+
+def test_saved_steps_are_the_complete_steps_oldest_first(tmp_path):
+    for name in ("160", "80", "240.orbax-checkpoint-tmp-7", "notes"):  # a save in flight, a stray folder
+        (tmp_path / name).mkdir()
+    assert saved_steps(tmp_path) == [80, 160]
+    assert saved_steps(tmp_path / "missing") == []
 
 
 def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
@@ -128,8 +132,7 @@ def corrupt(step_dir: pathlib.Path) -> None:
 def test_corrupted_checkpoint_falls_back_to_the_previous_one(tmp_path, capsys):
     config = tiny_config(tmp_path / "run", 3 * CHUNK)
     train_lib.train(config, make_env=reach_envs)
-    steps = sorted(int(p.name) for p in (tmp_path / "run" / "checkpoints").iterdir() if p.name.isdigit())
-    assert steps == [80, 160, 240]
+    assert saved_steps(tmp_path / "run" / "checkpoints") == [80, 160, 240]
     corrupt(tmp_path / "run" / "checkpoints" / "240")
     capsys.readouterr()
     resumed = train_lib.train(dataclasses.replace(config, resume=True, total_steps=4 * CHUNK), make_env=reach_envs)

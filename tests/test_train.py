@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from stackjax import train as train_lib
-from stackjax.checkpoint import Checkpointer
+from stackjax.checkpoint import Checkpointer, saved_steps
 from stackjax.cli import parse_or_exit
 from stackjax.config import AgentConfig, BufferConfig, PhysicsConfig, StartConfig, TrainConfig
 from stackjax.curriculum import make_stages
@@ -232,7 +232,7 @@ def test_a_run_moves_on_at_each_plateau_and_counts_anew_in_every_stage(tmp_path,
     assert summary["stage"] == "tower-2" and not summary["done"] and summary["env_steps"] == 8 * chunk
 
     def kept():
-        return sorted(int(p.name) for p in (tmp_path / "run" / "checkpoints").iterdir() if p.name.isdigit())
+        return saved_steps(tmp_path / "run" / "checkpoints")
 
     assert kept() == [3 * chunk, 6 * chunk, 7 * chunk, 8 * chunk]
     train_lib.train(dataclasses.replace(config, resume=True, total_steps=11 * chunk), make_env=reach_envs)

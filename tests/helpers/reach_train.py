@@ -11,6 +11,7 @@ import json
 import pathlib
 import sys
 
+from stackjax.checkpoint import saved_steps
 from stackjax.config import AgentConfig, BufferConfig, TrainConfig
 from stackjax.env.reach import PointReach
 from stackjax.train import train
@@ -47,8 +48,7 @@ def reach_envs(stage):
 
 
 def main(run_dir: pathlib.Path, total_steps: int) -> None:
-    checkpoints = run_dir / "checkpoints"
-    resume = checkpoints.is_dir() and any(p.name.isdigit() for p in checkpoints.iterdir())
+    resume = bool(saved_steps(run_dir / "checkpoints"))
     summary = train(tiny_config(run_dir, total_steps, resume), make_env=reach_envs)
     print(json.dumps(summary), flush=True)
 
