@@ -141,9 +141,8 @@ def test_corrupted_checkpoint_falls_back_to_the_previous_one(tmp_path, capsys):
     assert resumed["env_steps"] == 320
     assert [r["env_steps"] for r in train_records(tmp_path / "run")] == [80, 160, 240, 320]
 
-    for step_dir in (tmp_path / "run" / "checkpoints").iterdir():
-        if step_dir.name.isdigit():
-            corrupt(step_dir)
+    for step in saved_steps(tmp_path / "run" / "checkpoints"):
+        corrupt(tmp_path / "run" / "checkpoints" / str(step))
     with pytest.raises(ValueError, match="no readable checkpoint in .*checkpoints"):
         train_lib.train(dataclasses.replace(config, resume=True, total_steps=5 * CHUNK), make_env=reach_envs)
 

@@ -231,12 +231,10 @@ def test_a_run_moves_on_at_each_plateau_and_counts_anew_in_every_stage(tmp_path,
     ]  # fmt: skip
     assert summary["stage"] == "tower-2" and not summary["done"] and summary["env_steps"] == 8 * chunk
 
-    def kept():
-        return saved_steps(tmp_path / "run" / "checkpoints")
-
-    assert kept() == [3 * chunk, 6 * chunk, 7 * chunk, 8 * chunk]
+    checkpoints = tmp_path / "run" / "checkpoints"
+    assert saved_steps(checkpoints) == [3 * chunk, 6 * chunk, 7 * chunk, 8 * chunk]
     train_lib.train(dataclasses.replace(config, resume=True, total_steps=11 * chunk), make_env=reach_envs)
-    assert kept() == [3 * chunk, 6 * chunk, 9 * chunk, 10 * chunk, 11 * chunk]
+    assert saved_steps(checkpoints) == [3 * chunk, 6 * chunk, 9 * chunk, 10 * chunk, 11 * chunk]
 
 
 def test_stop_at_threshold_off_keeps_the_last_stage_going():
