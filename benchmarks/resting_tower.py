@@ -5,7 +5,7 @@ quantities (drift < 5 mm over 10 s, sink < 2 mm at any time) at the default sett
 this script finds which settings keep them, e.g. warp on a GPU.
 
   python benchmarks/resting_tower.py --impls jax warp --iterations 4 8 16 --substeps 8 16 \
-      --contact-timeconsts 0.02 0.01 --out benchmarks/results/resting_tower_h100.json
+      --contact-timeconsts 0.02 0.01 --native-ccd True False --out benchmarks/results/resting_tower_h100.json
 
 Each setting keeps the 0.04 s control period: timestep = 0.04 s / substeps. The
 measure itself is `stackjax.env.fidelity.resting_tower`.
@@ -43,6 +43,9 @@ class Args:
     """Physics steps per control step to try."""
     contact_timeconsts: tuple[float, ...] = (PhysicsConfig().contact_timeconst,)
     """Time constants of the cubes' contacts to try (s; smaller is stiffer)."""
+    native_ccd: tuple[bool, ...] = (PhysicsConfig().native_ccd,)
+    """Native convex collision on or off to try (under warp, off sends box-box pairs to
+    the box-box collider; see PhysicsConfig.native_ccd)."""
     seconds: float = 10.0
     """Simulated time of each run (at most the episode's 2 s per cube)."""
     worlds: int = 2
@@ -57,8 +60,8 @@ def main(argv: list[str] | None = None) -> None:
     common = {"date": utc_now(), "versions": versions(), "command": " ".join(["python", *sys.argv])}
     steps = int(round(args.seconds / CONTROL_PERIOD))
     rows = []
-    for impl, iterations, ls_iterations, substeps, timeconst in itertools.product(
-        args.impls, args.iterations, args.ls_iterations, args.substeps, args.contact_timeconsts
+    for impl, iterations, ls_iterations, substeps, timeconst, native_ccd in itertools.product(
+        args.impls, args.iterations, args.ls_iterations, args.substeps, args.contact_timeconsts, args.native_ccd
     ):
         physics = PhysicsConfig(
             timestep=CONTROL_PERIOD / substeps,
@@ -66,10 +69,11 @@ def main(argv: list[str] | None = None) -> None:
             solver_iterations=iterations,
             ls_iterations=ls_iterations,
             contact_timeconst=timeconst,
+            native_ccd=native_ccd,
         )
         env = StackEnv(EnvConfig(task="tower", num_blocks=args.blocks, impl=impl, physics=physics), args.worlds)
         setting = {"impl": impl, "iterations": iterations, "ls_iterations": ls_iterations, "substeps": substeps}
-        setting["contact_timeconst"] = timeconst
+        setting |= {"contact_timeconst": timeconst, "native_ccd": native_ccd}
         figures = resting_tower(env, steps, args.worlds)
         rows.append({**setting, "blocks": args.blocks, **figures, "device": device_name()})
         rows[-1].update(common)

@@ -105,6 +105,12 @@ class PhysicsConfig:
     """Time constant in s of the cubes' contacts (their solref[0]; MuJoCo's default is
     0.02): smaller is stiffer, so a cube sinks less into the cube below. A contact with
     the table or a finger pad averages it with their 0.02. At least 2 timesteps."""
+    native_ccd: bool = False
+    """MuJoCo's native convex collision. Only warp reads it: on, warp sends box-box
+    pairs (cube-cube, pad-cube) through its general convex (GJK/EPA) collider; off, through
+    a dedicated box-box collider, as C MuJoCo and the jax implementation always do. Off
+    halves a resting 6-tower's worst sink under warp on the CPU (0.67 against 1.44 mm;
+    benchmarks/results/NOTES.md)."""
     finger_ramp: float = 1.0
     """Half-width of the gripper-action interval, centred on 0, over which both finger
     targets go from closed to open: 1 spreads it over all of [-1, 1]; a small value makes

@@ -150,6 +150,29 @@ def test_a_cube_sent_sliding_stops_near_its_friction_distance():
     assert np.linalg.norm(data.qvel[scene.ROBOT_QPOS : scene.ROBOT_QPOS + 3]) < 0.05
 
 
+def test_native_ccd_off_leaves_c_mujoco_unchanged():
+    """C MuJoCo, a 3-tower of twisted, offset cubes with one finger pad pushed down
+    onto its top: turning native convex collision off (the default, for warp's box-box
+    collider) sets the model's flag and changes no step of C MuJoCo, whose box-box pairs
+    never use it."""
+    qpos = []
+    for native_ccd in (True, False):
+        model = scene.build_mj_model(3, dataclasses.replace(EnvConfig().physics, native_ccd=native_ccd))
+        assert bool(model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_NATIVECCD) is not native_ccd
+        data = mujoco.MjData(model)
+        for i, centre in enumerate(scene.tower_positions(3, (0.0, 0.0))):
+            block = scene.ROBOT_QPOS + scene.BLOCK_QPOS * i
+            data.qpos[block : block + 3] = centre + [0.003 * i, 0.0, 0.001]
+            data.qpos[block + 3 : block + 7] = [np.cos(0.1 * i), 0.0, 0.0, np.sin(0.1 * i)]
+        data.qpos[:5] = [0.0, 0.03, 0.2, 0.035, 0.035]  # open, 3 cm off the tower along the fingers
+        data.ctrl[:] = [0.0, 0.03, 0.14, 0.035, 0.035]  # down to 1 cm under the tower's top
+        mujoco.mj_step(model, data, nstep=500)
+        pairs = {tuple(model.geom(g).name for g in data.contact.geom[j]) for j in range(data.ncon)}
+        assert {("block0", "block1"), ("block1", "block2"), ("pad_right", "block2")} <= pairs
+        qpos.append(data.qpos.copy())
+    np.testing.assert_array_equal(qpos[0], qpos[1])
+
+
 @pytest.mark.parametrize(("finger_open", "straddles"), [(0.035, False), (0.05, True)])
 def test_an_open_gripper_3cm_off_a_cube_along_the_finger_axis_stops_on_it_unless_wide_open(finger_open, straddles):
     """C MuJoCo, the env's model: the open gripper, 3 cm off a cube's centre along the

@@ -53,6 +53,8 @@ def build_mj_model(num_blocks: int, physics: PhysicsConfig) -> mujoco.MjModel:
     spec.option.iterations = physics.solver_iterations
     spec.option.ls_iterations = physics.ls_iterations
     spec.option.impratio = physics.impratio
+    if not physics.native_ccd:
+        spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_NATIVECCD
     for i in range(num_blocks):
         body = spec.worldbody.add_body(name=f"block{i}", pos=parked_position(i))
         body.add_freejoint(name=f"block{i}")
