@@ -180,7 +180,7 @@ def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):
     assert [(r["impl"], r["contact_timeconst"]) for r in rows] == [("jax", 0.02), ("jax", 0.01)]
     assert rows[1]["worst_sink_mm"] < 0.6 * rows[0]["worst_sink_mm"]  # stiffer contacts sink less
     for row in rows:
-        assert row["stable"] and row["passes"] and row["blocks"] == 2
+        assert row["stable"] and row["passes"] and row["blocks"] == 2 and row["native_ccd"] is False
         assert 0 <= row["drift_mm"] < 5 and 0 < row["final_sink_mm"] <= row["worst_sink_mm"] < 2
         assert 0 < row["worst_sink_at_s"] <= 0.4 and row["worlds_differ_mm"] == 0.0  # the CPU is deterministic
         assert {"date", "versions", "command", "device"} <= set(row)
