@@ -405,7 +405,8 @@ class TrainConfig:
     stop_at_threshold: bool = True
     """Stop when the final stage's evaluation success reaches --advance-threshold."""
     impl: Impl = "jax"
-    """MJX implementation: jax or warp."""
+    """MJX implementation: jax or warp. The gpu preset takes warp where the warp extra is
+    installed (`pip install 'stackjax[warp]'`), several times faster at equal fidelity."""
     progress: bool = True
     """Show a progress bar."""
     preset: Preset | None = None

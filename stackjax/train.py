@@ -37,7 +37,7 @@ from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit
 from stackjax.config import PhysicsConfig, TrainConfig
 from stackjax.curriculum import Stage, make_stages
-from stackjax.env.stack import StackEnv, count_placed
+from stackjax.env.stack import StackEnv, count_placed, warp_installed
 from stackjax.evaluate import make_evaluator, summarize
 from stackjax.her import BufferState, describe_batch, make_her_buffer
 from stackjax.logger import RunLogger, truncate_metrics
@@ -543,7 +543,17 @@ def parse_args(argv: list[str]) -> TrainConfig:
     preset = _preset_in(argv) or ("gpu" if jax.default_backend() == "gpu" else "cpu")
     if preset not in PRESETS:
         exit_with_error(f"preset must be one of {', '.join(PRESETS)}; got {preset!r}", {"preset"})
-    return parse_or_exit(TrainConfig, argv, check=_check, default=PRESETS[preset])
+    return parse_or_exit(TrainConfig, argv, check=_check, default=preset_defaults(preset))
+
+
+def preset_defaults(preset: str) -> TrainConfig:
+    """PRESETS[preset], on the warp implementation for gpu where warp-lang is installed:
+    it keeps every fidelity test and the scripted expert's success on an H100, and steps
+    a 6-cube scene over 10x faster than the jax implementation (README, Performance)."""
+    defaults = PRESETS[preset]
+    if preset == "gpu" and warp_installed():
+        defaults = dataclasses.replace(defaults, impl="warp")
+    return defaults
 
 
 def _preset_in(argv: list[str]) -> str | None:

@@ -173,6 +173,17 @@ def test_native_ccd_off_leaves_c_mujoco_unchanged():
     np.testing.assert_array_equal(qpos[0], qpos[1])
 
 
+def test_warp_keeps_its_pool_overflow_warnings_but_not_the_iteration_limits():
+    """PhysicsConfig caps the solver's iterations on purpose; warp would print a warning
+    at every step they run out (on a GPU, 211 MB of training log in 8 minutes)."""
+    from mujoco.mjx.third_party.mujoco_warp import OverflowType
+
+    warn = OverflowType(
+        StackEnv(EnvConfig(task="pick_and_place", num_blocks=1, impl="warp")).mjx_model.opt._impl.warn_overflow
+    )
+    assert warn == OverflowType.ALL & ~(OverflowType.ITERATIONS | OverflowType.LS_ITERATIONS)
+
+
 @pytest.mark.parametrize(("finger_open", "straddles"), [(0.035, False), (0.05, True)])
 def test_an_open_gripper_3cm_off_a_cube_along_the_finger_axis_stops_on_it_unless_wide_open(finger_open, straddles):
     """C MuJoCo, the env's model: the open gripper, 3 cm off a cube's centre along the

@@ -433,3 +433,11 @@ def test_smoke_preset_is_small_and_visits_every_stage():
     smoke = train_lib.PRESETS["smoke"]
     assert smoke.num_envs <= 8 and smoke.total_steps <= 5000 and smoke.advance_threshold == 0.0
     assert json.loads(json.dumps(train_lib.config_to_dict(smoke)))["blocks"] == 2
+
+
+@pytest.mark.parametrize("installed", [True, False])
+def test_gpu_preset_takes_warp_where_it_is_installed_and_the_cpu_preset_never(monkeypatch, installed):
+    monkeypatch.setattr(train_lib, "warp_installed", lambda: installed)
+    assert train_lib.parse_args(["--preset", "gpu"]).impl == ("warp" if installed else "jax")
+    assert train_lib.parse_args(["--preset", "gpu", "--impl", "jax"]).impl == "jax"
+    assert train_lib.parse_args(["--preset", "cpu"]).impl == "jax"

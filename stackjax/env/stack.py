@@ -12,6 +12,7 @@ bootstrapping.
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import sys
 
 import jax
@@ -107,6 +108,7 @@ class StackEnv:
         self.mjx_model = mjx.put_model(self.mj_model, impl=config.impl)
         sizes = {}
         if config.impl == "warp":
+            self.mjx_model = _quiet_warp(self.mjx_model)
             contacts = scene.max_contacts(config.num_blocks)
             sizes = {"naconmax": num_worlds * contacts, "njmax": scene.max_constraint_rows(config.num_blocks)}
         self._data_template = mjx.make_data(self.mj_model, impl=config.impl, **sizes)
@@ -324,13 +326,30 @@ def _restart_where(ended: jax.Array, fresh: mjx.Data, data: mjx.Data) -> mjx.Dat
     return data.replace(**{f: jnp.where(ended, getattr(fresh, f), getattr(data, f)) for f in PHYSICS_STATE_FIELDS})
 
 
+def _quiet_warp(mjx_model: mjx.Model) -> mjx.Model:
+    """A warp model that keeps warp's pool-overflow warnings but not those of the solver
+    and line-search iteration limits: PhysicsConfig caps both on purpose, as C MuJoCo
+    and the jax implementation do silently, and on a GPU warp prints the warning at
+    every step (211 MB of training log in 8 minutes). Warp's info messages (a line per
+    kernel module loaded) go too; its warnings stay."""
+    import warp
+
+    warp.config.log_level = max(warp.config.log_level, warp.LOG_WARNING)
+    from mujoco.mjx.third_party.mujoco_warp import OverflowType
+
+    warn = mjx_model.opt._impl.warn_overflow & ~(OverflowType.ITERATIONS | OverflowType.LS_ITERATIONS)
+    return mjx_model.tree_replace({"opt._impl.warn_overflow": int(warn)})
+
+
+def warp_installed() -> bool:
+    """Whether the warp implementation can run here (the `stackjax[warp]` extra)."""
+    return importlib.util.find_spec("warp") is not None
+
+
 def require_impl(impl: str) -> None:
     """Raise ValueError if MJX implementation `impl` cannot run here."""
-    if impl == "warp":
-        try:
-            import warp  # noqa: F401
-        except ImportError:
-            raise ValueError("impl 'warp' needs warp-lang: pip install 'stackjax[warp]'") from None
+    if impl == "warp" and not warp_installed():
+        raise ValueError("impl 'warp' needs warp-lang: pip install 'stackjax[warp]'")
 
 
 def _goal_rank(key: jax.Array, goal: jax.Array, active: jax.Array) -> jax.Array:
