@@ -124,6 +124,16 @@ class PhysicsConfig:
     expert, releasing by opening fully, knocks a pyramid's neighbouring cubes (45 % on the
     3-pyramid). Over 0.025, a cube's half-width."""
 
+    finger_neutral: float | None = None
+    """Finger target (m from the centre line) at gripper action 0: the action maps the
+    closing half of the ramp linearly onto the targets from 0 to this, and the opening
+    half onto those from this to finger_open (None: finger_open / 2, one straight line).
+    Below 0.025, a cube's half-width, action 0 squeezes a held cube. At finger_open 0.05
+    the halfway target is the cube's face, so a policy near 0 drops every held start:
+    over 20 steps it kept none of 32 held cubes, against all of them at 0.035, whose
+    halfway target 0.0175 squeezes (experiments/results/LOG.md, thirty-third session).
+    Closed and open stay."""
+
     def __post_init__(self):
         require_positive(self, "timestep", "substeps", "solver_iterations", "ls_iterations", "impratio")
         require_positive(self, "block_mass", "block_friction", "pad_friction", "finger_kp", "gripper_kp", "finger_ramp")
@@ -135,6 +145,10 @@ class PhysicsConfig:
         if not self.finger_open > BLOCK_HALF:
             raise ValueError(
                 f"finger_open must be over a cube's half-width, {BLOCK_HALF:g} m; got {self.finger_open!r}"
+            )
+        if self.finger_neutral is not None and not 0.0 < self.finger_neutral < self.finger_open:
+            raise ValueError(
+                f"finger_neutral must be in (0, finger_open = {self.finger_open:g}); got {self.finger_neutral!r}"
             )
 
     @property

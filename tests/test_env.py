@@ -174,6 +174,17 @@ def test_quat_to_euler_matches_mujoco(euler):
         (PhysicsConfig(), [-1.0, -0.5, 0.0, 0.5, 1.0], [0.0, 0.00875, 0.0175, 0.02625, 0.035]),
         (PhysicsConfig(finger_ramp=0.05), [-1.0, -0.05, 0.0, 0.025, 0.05, 0.3], [0, 0, 0.0175, 0.02625, 0.035, 0.035]),
         (PhysicsConfig(finger_open=0.05), [-1.0, 0.0, 1.0], [0.0, 0.025, 0.05]),
+        # a neutral target under a cube's half-width: linear on each side of action 0
+        (
+            PhysicsConfig(finger_open=0.05, finger_neutral=0.0175),
+            [-1.0, -0.5, 0.0, 0.5, 1.0],
+            [0, 0.00875, 0.0175, 0.03375, 0.05],
+        ),
+        (
+            PhysicsConfig(finger_open=0.05, finger_neutral=0.01, finger_ramp=0.5),
+            [-0.75, -0.25, 0.25, 0.75],
+            [0, 0.005, 0.03, 0.05],
+        ),
     ],
 )
 def test_finger_ramp_and_opening_map_the_gripper_action_to_finger_targets(physics, grip_actions, finger_targets):
@@ -194,6 +205,28 @@ def test_pad_friction_sets_the_pads_alone():
         assert default.geom(pad).friction[0] == 1.0 and grippy.geom(pad).friction[0] == 2.0
     for geom in ("block0", "block1", "table"):
         np.testing.assert_array_equal(grippy.geom(geom).friction, default.geom(geom).friction)
+
+
+@pytest.mark.parametrize("neutral", [0.0, 0.05, 0.06, -0.01])
+def test_finger_neutral_outside_the_fingers_range_is_refused(neutral):
+    with pytest.raises(ValueError, match=r"^finger_neutral must be in \(0, finger_open = 0.05\)"):
+        PhysicsConfig(finger_open=0.05, finger_neutral=neutral)
+
+
+@pytest.mark.parametrize(("finger_neutral", "kept"), [(None, False), (0.0175, True)])
+def test_at_a_5cm_opening_action_0_drops_a_held_cube_unless_the_neutral_target_squeezes(step_for, finger_neutral, kept):
+    """Held starts 0-30 cm up, 20 steps of action 0: the halfway target of a 5 cm opening
+    is the cube's face, so the cube falls; a neutral target under it holds the cube."""
+    physics = PhysicsConfig(finger_open=0.05, finger_neutral=finger_neutral)
+    starts = StartConfig(grasp_start_prob=1.0, grasp_start_height=0.3)
+    config = EnvConfig(task="pick_and_place", num_blocks=1, physics=physics, starts=starts)
+    state = start = reset_all(config, jax.random.split(jax.random.key(4), STEPPED))
+    for _ in range(20):
+        state = step_for(config)(state, jnp.zeros((STEPPED, 4)))
+    fall = np.asarray(start.obs.block_pos - state.obs.block_pos)[:, 0, 2]  # [STEPPED]
+    up = np.asarray(start.obs.block_pos)[:, 0, 2] > scene.BLOCK_HALF + 0.05
+    assert up.sum() >= 2, up  # starts that can fall
+    assert (fall[up] < 0.02).all() if kept else (fall[up] > 0.04).all(), fall
 
 
 @pytest.mark.parametrize("ramp", [0.0, -0.1, 1.5])

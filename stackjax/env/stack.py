@@ -263,12 +263,14 @@ class StackEnv:
 
     def apply_action(self, ctrl: jax.Array, action: jax.Array) -> jax.Array:
         """New servo targets [5]: the gripper target moves by 0.05 m x action[:3] within
-        the workspace; action[3] sets both fingers from closed to open over
-        [-finger_ramp, finger_ramp]."""
+        the workspace; action[3] sets both fingers from closed (-finger_ramp) through
+        finger_neutral (0) to open (finger_ramp), linearly on each side."""
+        physics = self.config.physics
         action = jnp.clip(action, -1.0, 1.0)
         target = ctrl[:3] + ACTION_SCALE * action[:3]
-        opening = jnp.clip(0.5 + action[3] / (2.0 * self.config.physics.finger_ramp), 0.0, 1.0)
-        fingers = jnp.full(2, self.config.physics.finger_open * opening)
+        neutral = physics.finger_open / 2 if physics.finger_neutral is None else physics.finger_neutral
+        grip = jnp.clip(action[3] / physics.finger_ramp, -1.0, 1.0)
+        fingers = jnp.full(2, neutral + grip * jnp.where(grip < 0, neutral, physics.finger_open - neutral))
         return jnp.clip(jnp.concatenate([target, fingers]), self._ctrl_low, self._ctrl_high)
 
     # -- observation ---------------------------------------------------------------
