@@ -55,21 +55,32 @@ def stage_switches(records: list[dict]) -> list[dict]:
     return switches
 
 
+def run_labels(run_dirs: tuple[pathlib.Path, ...]) -> list[str]:
+    """The fewest trailing path parts that tell the runs apart: runs named alike
+    (`a/run`, `b/run`) take their parents' names too."""
+    parts = [pathlib.Path(d).resolve().parts for d in run_dirs]
+    for n in range(1, max(map(len, parts), default=0) + 1):
+        labels = ["/".join(p[-n:]) for p in parts]
+        if len(set(labels)) == len(labels):
+            break
+    return labels if parts else []
+
+
 def plot_runs(run_dirs: tuple[pathlib.Path, ...], out: pathlib.Path) -> None:
     fig, (by_steps, by_time) = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
     rows = []
-    for run_dir in run_dirs:
+    for run_dir, label in zip(run_dirs, run_labels(run_dirs), strict=True):
         records = read_metrics(run_dir)
         evals = [r for r in records if r["kind"] == "eval"]
         rows += [
-            {"run": pathlib.Path(run_dir).name, "success_rate": r["eval/success_rate"],
+            {"run": label, "success_rate": r["eval/success_rate"],
              "mean_blocks_placed": r["eval/mean_blocks_placed"], **{k: r[k] for k in CSV_FIELDS[1:5]}}
             for r in evals
         ]  # fmt: skip
         steps = [r["env_steps"] for r in evals]
         minutes = [r["wall_s"] / 60 for r in evals]
         success = [r["eval/success_rate"] for r in evals]
-        (line,) = by_steps.plot(steps, success, marker=".", label=pathlib.Path(run_dir).name)
+        (line,) = by_steps.plot(steps, success, marker=".", label=label)
         by_time.plot(minutes, success, marker=".", color=line.get_color())
         for r in stage_switches(records):
             by_steps.axvline(r["env_steps"], color=line.get_color(), alpha=0.25, lw=1)

@@ -20,7 +20,7 @@ from stackjax.config import AgentConfig, PhysicsConfig
 from stackjax.evaluate import choose_episode, policy_env, summarize
 from stackjax.failures import MODES
 from stackjax.logger import read_metrics
-from stackjax.plot import stage_switches
+from stackjax.plot import run_labels, stage_switches
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "JAX_PLATFORMS": "cpu", "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
@@ -109,6 +109,13 @@ def test_plot_marks_stage_switches_and_not_resumes():
     # a cut-down metrics file starting mid-stage: its first resume is no switch either
     assert [r["env_steps"] for r in stage_switches(records[3:])] == [400]
     assert stage_switches([]) == []
+
+
+def test_plot_labels_runs_named_alike_by_their_parents(tmp_path):
+    dirs = tuple(tmp_path / p for p in ("x/now/run", "x/old/run", "y/run"))
+    assert run_labels(dirs) == ["now/run", "old/run", "y/run"]
+    assert run_labels((tmp_path / "a", tmp_path / "b")) == ["a", "b"]
+    assert run_labels(()) == []
 
 
 def test_summary_splits_success_by_whether_a_goal_is_lifted():
