@@ -7,9 +7,10 @@
 #   MINUTES=8 bash experiments/gpu_train_arms.sh START_RUN_DIR "base: --blocks 6" "lr1e4: --blocks 6 --learning-rate 1e-4"
 #
 # with carry [".whl"] (add "gpu_carry" when the machine may have gone cold). Arm NAME's
-# files come back as $OUT/NAME/run.tgz and $OUT/NAME/card.txt, its segment's output as
-# $OUT/NAME.log; copy run.tgz to gpu_carry/NAME/run.tgz for the next call. WHEELS=none
-# skips the install.
+# run comes back as $OUT/NAME/run.tgz (its train.log holds the segment's output), the
+# card as $OUT/card.txt: one file per arm, so that seven arms fit the device tool's eight
+# files. Copy run.tgz to gpu_carry/NAME/run.tgz for the next call. WHEELS=none skips the
+# install.
 set -uo pipefail
 [ $# -ge 2 ] || { echo "usage: MINUTES=8 bash experiments/gpu_train_arms.sh START_RUN_DIR \"NAME: FLAGS\"..." >&2; exit 2; }
 start=$1
@@ -19,18 +20,20 @@ export WHEELS=none
 out=${OUT:?the device tool sets OUT}
 XLA_PYTHON_CLIENT_MEM_FRACTION=$(python3 -c "print(f'{0.9 / $#:.3f}')")
 export XLA_PYTHON_CLIENT_MEM_FRACTION
+mkdir -p /tmp/arms
 for arm in "$@"; do
   name=${arm%%:*}
   read -ra flags <<<"${arm#*:}"
   mkdir -p "$out/$name"
   OUT=$out/$name SEGMENT_ROOT=/tmp/arms/$name CARRIED=gpu_carry/$name/run.tgz \
-    bash experiments/gpu_train_segment.sh "$start" "${flags[@]}" >"$out/$name.log" 2>&1 &
+    bash experiments/gpu_train_segment.sh "$start" "${flags[@]}" >"/tmp/arms/$name.log" 2>&1 &
 done
 status=0
 for job in $(jobs -p); do wait "$job" || status=1; done
 for arm in "$@"; do
   name=${arm%%:*}
-  tail -3 "$out/$name.log"
+  mv "$out/$name/card.txt" "$out/card.txt"
+  tail -3 "/tmp/arms/$name.log"
   python3 - "$name" "/tmp/arms/$name/run" <<'PY'
 import statistics, sys
 from stackjax.logger import read_metrics
