@@ -28,7 +28,7 @@ from mujoco import rollout
 
 from stackjax.cli import parse_or_exit, require_in_range, require_one_of, require_positive
 from stackjax.config import IMPLS, MAX_BLOCKS, EnvConfig, PhysicsConfig
-from stackjax.env.stack import ACTION_SIZE, StackEnv, require_impl
+from stackjax.env.stack import ACTION_SIZE, WARP_GRAPH_MODES, StackEnv, require_impl
 from stackjax.provenance import device_name, utc_now, versions, write_rows
 
 
@@ -42,6 +42,9 @@ class Args:
     """Parallel MJX env counts to measure."""
     impls: tuple[str, ...] = ("jax",)
     """MJX implementations to measure (jax, warp)."""
+    warp_graph_modes: tuple[str | None, ...] = (None,)
+    """Warp only: CUDA graph capture modes of its calls to measure (none, jax, warp,
+    warp_staged, warp_staged_ex; None: MJX's choice, warp on a GPU)."""
     steps: int = 200
     """Control steps timed per MJX measurement."""
     cpu: bool = True
@@ -146,14 +149,17 @@ def main(argv: list[str] | None = None) -> None:
     common["physics"] = dataclasses.asdict(args.physics)
     rows = []
     for blocks in args.blocks:
-        for impl in args.impls:
+        for impl, graph_mode in [
+            (i, g) for i in args.impls for g in (args.warp_graph_modes if i == "warp" else (None,))
+        ]:
             for num_envs in args.num_envs:
                 config = EnvConfig(task=args.task, num_blocks=blocks, impl=impl, physics=args.physics)
-                env = StackEnv(config, num_worlds=num_envs)
+                env = StackEnv(config, num_worlds=num_envs, warp_graph_mode=graph_mode)
                 rate, compile_s, pool_use = measure_mjx(env, num_envs, args.steps, args.seed)
                 rows.append(
                     {
                         "backend": f"mjx-{impl}",
+                        "warp_graph_mode": graph_mode,
                         "device": device_name(),
                         "threads": None,
                         "blocks": blocks,
@@ -196,6 +202,7 @@ def check(args: Args) -> None:
     require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
     require_positive(args, "num_envs", "steps", "cpu_envs", "cpu_steps")
     require_one_of("impls", args.impls, IMPLS)
+    require_one_of("warp_graph_modes", tuple(m for m in args.warp_graph_modes if m is not None), WARP_GRAPH_MODES)
     for impl in args.impls:
         require_impl(impl)
     if args.out is not None and args.out.is_dir():
@@ -215,9 +222,15 @@ def _cpu_name() -> str:
 def _format(row: dict) -> str:
     threads = f"{row['threads']} threads" if row["threads"] else ""
     return (
-        f"{row['backend']:>10} {row['blocks']} blocks {row['num_envs']:>6} envs "
+        f"{_backend(row):>10} {row['blocks']} blocks {row['num_envs']:>6} envs "
         f"{row['env_steps_per_s']:>12,.0f} env-steps/s  compile {row['compile_s']:.1f}s {threads}"
     )
+
+
+def _backend(row: dict) -> str:
+    """The row's backend, with warp's graph mode where one was chosen."""
+    mode = row.get("warp_graph_mode")
+    return f"{row['backend']} ({mode} graphs)" if mode else row["backend"]
 
 
 def print_table(rows: list[dict]) -> None:
@@ -229,7 +242,7 @@ def print_table(rows: list[dict]) -> None:
         ratio = r["env_steps_per_s"] / cpu[r["blocks"]] if r["blocks"] in cpu else float("nan")
         device = r["device"] + (f" ({r['threads']} threads)" if r["threads"] else "")
         print(
-            f"| {r['backend']} | {device} | {r['blocks']} | {r['num_envs']} | "
+            f"| {_backend(r)} | {device} | {r['blocks']} | {r['num_envs']} | "
             f"{r['env_steps_per_s']:,.0f} | {ratio:.2f} | {r['compile_s']:.1f} |"
         )
 

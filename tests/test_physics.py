@@ -173,6 +173,12 @@ def test_native_ccd_off_leaves_c_mujoco_unchanged():
     np.testing.assert_array_equal(qpos[0], qpos[1])
 
 
+@pytest.mark.parametrize("impl, mode", [("jax", "warp"), ("warp", "fast")])
+def test_a_warp_graph_mode_is_refused_outside_warp_or_unknown(impl, mode):
+    with pytest.raises(ValueError, match="warp_graph_mode must be None or, under impl warp, one of"):
+        StackEnv(EnvConfig(task="tower", num_blocks=1, impl=impl), warp_graph_mode=mode)
+
+
 def test_warp_keeps_its_pool_overflow_warnings_but_not_the_iteration_limits():
     """PhysicsConfig caps the solver's iterations on purpose; warp would print a warning
     at every step they run out (on a GPU, 211 MB of training log in 8 minutes)."""

@@ -93,11 +93,17 @@ class StackEnv:
     `config.padded_blocks` slots. Inactive cubes rest far off the table, masked.
     """
 
-    def __init__(self, config: EnvConfig, num_worlds: int = 1):
+    def __init__(self, config: EnvConfig, num_worlds: int = 1, warp_graph_mode: str | None = None):
         """`num_worlds`: the most envs stepped together under `jax.vmap`. The warp
         implementation pools the contacts and constraints of all of them in arrays
-        sized here; the jax implementation ignores it."""
+        sized here; the jax implementation ignores it. `warp_graph_mode`: how warp's
+        calls capture CUDA graphs, one of WARP_GRAPH_MODES (None: MJX's choice, `warp`
+        on a GPU); warp only."""
         require_impl(config.impl)
+        if warp_graph_mode is not None and (config.impl != "warp" or warp_graph_mode not in WARP_GRAPH_MODES):
+            raise ValueError(
+                f"warp_graph_mode must be None or, under impl warp, one of {WARP_GRAPH_MODES}; got {warp_graph_mode!r}"
+            )
         if not (isinstance(num_worlds, int) and num_worlds >= 1):
             raise ValueError(f"num_worlds must be a positive integer; got {num_worlds!r}")
         self.config = config
@@ -105,7 +111,7 @@ class StackEnv:
         self.num_slots = config.padded_blocks
         self.num_worlds = num_worlds
         self.mj_model = scene.build_mj_model(config.num_blocks, config.physics)
-        self.mjx_model = mjx.put_model(self.mj_model, impl=config.impl)
+        self.mjx_model = mjx.put_model(self.mj_model, impl=config.impl, graph_mode=_graph_mode(warp_graph_mode))
         sizes = {}
         if config.impl == "warp":
             self.mjx_model = _quiet_warp(self.mjx_model)
@@ -341,6 +347,18 @@ def _quiet_warp(mjx_model: mjx.Model) -> mjx.Model:
 
     warn = mjx_model.opt._impl.warn_overflow & ~(OverflowType.ITERATIONS | OverflowType.LS_ITERATIONS)
     return mjx_model.tree_replace({"opt._impl.warn_overflow": int(warn)})
+
+
+WARP_GRAPH_MODES = ("none", "jax", "warp", "warp_staged", "warp_staged_ex")
+
+
+def _graph_mode(name: str | None):
+    """MJX's GraphMode named `name` (None stays None: MJX chooses)."""
+    if name is None:
+        return None
+    from mujoco.mjx.warp import types as warp_types
+
+    return getattr(warp_types.GraphMode, name.upper())
 
 
 def warp_installed() -> bool:
