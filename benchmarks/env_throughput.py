@@ -149,6 +149,24 @@ def main(argv: list[str] | None = None) -> None:
     common["physics"] = dataclasses.asdict(args.physics)
     rows = []
     for blocks in args.blocks:
+        # C MuJoCo first: its row survives an MJX setting that fails
+        if args.cpu:
+            env = StackEnv(EnvConfig(task=args.task, num_blocks=blocks, physics=args.physics))
+            rate = measure_cpu(env, args.cpu_envs, args.cpu_steps, args.seed, threads)
+            rows.append(
+                {
+                    "backend": "mujoco-cpu",
+                    "device": _cpu_name(),
+                    "threads": threads,
+                    "blocks": blocks,
+                    "num_envs": args.cpu_envs,
+                    "env_steps_per_s": round(rate, 1),
+                    "compile_s": 0.0,
+                    "compiled_physics": compiled_physics(env.mj_model),
+                    **common,
+                }
+            )
+            report(rows, args.out)
         for impl, graph_mode in [
             (i, g) for i in args.impls for g in (args.warp_graph_modes if i == "warp" else (None,))
         ]:
@@ -172,23 +190,6 @@ def main(argv: list[str] | None = None) -> None:
                     }
                 )
                 report(rows, args.out)
-        if args.cpu:
-            env = StackEnv(EnvConfig(task=args.task, num_blocks=blocks, physics=args.physics))
-            rate = measure_cpu(env, args.cpu_envs, args.cpu_steps, args.seed, threads)
-            rows.append(
-                {
-                    "backend": "mujoco-cpu",
-                    "device": _cpu_name(),
-                    "threads": threads,
-                    "blocks": blocks,
-                    "num_envs": args.cpu_envs,
-                    "env_steps_per_s": round(rate, 1),
-                    "compile_s": 0.0,
-                    "compiled_physics": compiled_physics(env.mj_model),
-                    **common,
-                }
-            )
-            report(rows, args.out)
     print_table(rows)
 
 
@@ -202,7 +203,8 @@ def check(args: Args) -> None:
     require_in_range("blocks", args.blocks, 1, MAX_BLOCKS)
     require_positive(args, "num_envs", "steps", "cpu_envs", "cpu_steps")
     require_one_of("impls", args.impls, IMPLS)
-    require_one_of("warp_graph_modes", tuple(m for m in args.warp_graph_modes if m is not None), WARP_GRAPH_MODES)
+    if named_modes := tuple(m for m in args.warp_graph_modes if m is not None):
+        require_one_of("warp_graph_modes", named_modes, WARP_GRAPH_MODES)
     for impl in args.impls:
         require_impl(impl)
     if args.out is not None and args.out.is_dir():

@@ -39,19 +39,24 @@ def test_env_throughput_writes_mjx_and_c_mujoco_rows(tmp_path):
     )
     assert done.returncode == 0, done.stderr
     rows = json.loads(out.read_text())
-    assert [r["backend"] for r in rows] == ["mjx-jax", "mujoco-cpu"]
+    assert [r["backend"] for r in rows] == ["mujoco-cpu", "mjx-jax"]  # C MuJoCo first
     for row in rows:
         assert KEYS <= set(row)
         assert row["blocks"] == 1 and row["num_envs"] == 4 and row["env_steps_per_s"] > 0
         assert row["physics"]["contact_timeconst"] == 0.01  # recorded ...
         assert row["compiled_physics"]["block_contact_timeconst"] == pytest.approx(0.01)  # ... and applied
-    assert rows[0]["threads"] is None and rows[1]["threads"] >= 1
+    assert rows[0]["threads"] >= 1 and rows[1]["threads"] is None
     assert "| mjx-jax |" in done.stdout  # the table
 
 
 @pytest.mark.parametrize(
     ("args", "needle"),
-    [(["--blocks", "0"], "--blocks"), (["--num-envs", "0"], "--num-envs"), (["--impls", "cuda"], "--impls")],
+    [
+        (["--blocks", "0"], "--blocks"),
+        (["--num-envs", "0"], "--num-envs"),
+        (["--impls", "cuda"], "--impls"),
+        (["--warp-graph-modes", "fast"], "--warp-graph-modes"),
+    ],
 )
 def test_env_throughput_refuses_bad_input(args, needle):
     done = run_benchmark(*args)
