@@ -22,4 +22,4 @@ case ${1:-} in
     exit 2
     ;;
 esac
-git status --short | head -5
+echo "$(git ls-files | wc -l) files in the index"

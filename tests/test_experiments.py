@@ -428,3 +428,35 @@ def test_frozen_failures_tell_a_gripper_resting_on_a_cube_from_one_holding_it():
     assert frozen["frozen_gripper_height"] == pytest.approx(0.2)
     assert frozen["frozen_on_cube_action_z"] == pytest.approx(-0.9)
     assert two_cube_probe.frozen_failures({**result, "success": np.ones(5, bool)}, actions, ctrl_range) == {}
+
+
+def test_gpu_trim_takes_checkpoints_and_results_out_of_the_index_and_puts_them_back(tmp_path):
+    import shutil
+    import subprocess
+
+    def git(*args):
+        command = ["git", "-c", "user.name=t", "-c", "user.email=t@t", *args]
+        return subprocess.run(command, cwd=tmp_path, check=True, capture_output=True, text=True).stdout
+
+    for path in ("checkpoints/tower6/meta.json", "experiments/results/LOG.md", "stackjax/env.py"):
+        (tmp_path / path).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / path).write_text(path)
+    shutil.copy(ROOT / "experiments" / "gpu_trim.sh", tmp_path / "experiments")
+    git("init", "-q")
+    git("add", ".")
+    git("commit", "-qm", "all")
+    everything = git("ls-files").split()
+
+    def trim(mode):
+        return subprocess.run(["bash", "experiments/gpu_trim.sh", mode], cwd=tmp_path, capture_output=True, text=True)
+
+    assert trim("on").returncode == 0
+    assert git("ls-files").split() == ["experiments/gpu_trim.sh", "stackjax/env.py"]  # what travels
+    assert "??" not in git("status", "--porcelain", "--untracked-files=all")  # ignored, not untracked
+    assert (tmp_path / "checkpoints/tower6/meta.json").read_text() == "checkpoints/tower6/meta.json"  # files stay
+    assert trim("off").returncode == 0
+    assert git("ls-files").split() == everything
+    assert git("status", "--porcelain") == ""
+    assert "/checkpoints/" not in (tmp_path / ".git/info/exclude").read_text()
+    bad = trim("sideways")
+    assert bad.returncode == 2 and "usage" in bad.stderr
