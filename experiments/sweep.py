@@ -30,7 +30,7 @@ import shutil
 import subprocess
 import sys
 
-from stackjax.checkpoint import saved_steps
+from stackjax.checkpoint import newest_step
 from stackjax.cli import parse_or_exit, require_not_file, require_positive
 from stackjax.logger import read_metrics
 from stackjax.plot import plot_runs
@@ -83,11 +83,6 @@ def launch(name: str, flags: list[str], args: Args, count: int) -> subprocess.Po
     return subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env)
 
 
-def newest_checkpoint(run_dir: pathlib.Path) -> int | None:
-    """Env steps of the newest checkpoint under `run_dir`, None if it has none."""
-    return max(saved_steps(run_dir / "checkpoints"), default=None)
-
-
 def summarise(name: str, flags: list[str], run_dir: pathlib.Path, returncode: int, after: int = 0) -> dict:
     """One table row; only evaluations after env step `after` (where a resume began) count."""
     records = read_metrics(run_dir) if (run_dir / "metrics.jsonl").exists() else []
@@ -126,7 +121,7 @@ def main(argv: list[str] | None = None) -> None:
     runs = [parse_run(run) for run in args.runs]
     processes = [launch(name, flags, args, len(runs)) for name, flags in runs]
     codes = [process.wait() for process in processes]
-    after = newest_checkpoint(args.resume_from) if args.resume_from is not None else 0
+    after = newest_step(args.resume_from / "checkpoints") if args.resume_from is not None else 0
     rows = [
         summarise(name, flags, args.out_dir / name, code, after)
         for (name, flags), code in zip(runs, codes, strict=True)
@@ -155,7 +150,7 @@ def check(args: Args) -> None:
     require_positive(args, "minutes")
     require_not_file("out_dir", args.out_dir)
     if args.resume_from is not None:
-        if newest_checkpoint(args.resume_from) is None or not all(
+        if newest_step(args.resume_from / "checkpoints") is None or not all(
             (args.resume_from / f).is_file() for f in RESUME_FILES
         ):
             raise ValueError(f"resume_from: no checkpoints, {' or '.join(RESUME_FILES)} in {args.resume_from}")

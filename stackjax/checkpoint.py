@@ -50,6 +50,11 @@ def saved_steps(directory: pathlib.Path) -> list[int]:
     return sorted(int(p.name) for p in directory.iterdir() if p.name.isdigit()) if directory.is_dir() else []
 
 
+def newest_step(directory: pathlib.Path) -> int | None:
+    """The newest complete checkpoint step under `directory` (as `saved_steps`), None if none."""
+    return max(saved_steps(directory), default=None)
+
+
 class Checkpointer:
     """Saves under `directory`, step = env steps so far; keeps the newest `max_to_keep`
     and every step passed to `save` in `keep`.

@@ -25,7 +25,7 @@ from stackjax import plot as plot_lib
 from stackjax import scripted as scripted_lib
 from stackjax import train as train_lib
 from stackjax.agent.sac import SAC, params_finite
-from stackjax.checkpoint import Checkpointer, saved_steps
+from stackjax.checkpoint import Checkpointer, newest_step, saved_steps
 from stackjax.config import AgentConfig, BufferConfig
 from stackjax.her import make_her_buffer
 from stackjax.logger import read_metrics
@@ -54,16 +54,12 @@ def train_records(run_dir):
     return [r for r in read_metrics(run_dir) if r["kind"] == "train"] if path.exists() else []
 
 
-def latest_step(run_dir):
-    """The newest complete checkpoint step; polling never touches a save in flight."""
-    return max(saved_steps(run_dir / "checkpoints"), default=None)
-
-
-def test_saved_steps_are_the_complete_steps_oldest_first(tmp_path):
+def test_saved_steps_are_the_complete_steps_oldest_first_and_newest_step_the_last(tmp_path):
     for name in ("160", "80", "240.orbax-checkpoint-tmp-7", "notes"):  # a save in flight, a stray folder
         (tmp_path / name).mkdir()
     assert saved_steps(tmp_path) == [80, 160]
-    assert saved_steps(tmp_path / "missing") == []
+    assert newest_step(tmp_path) == 160  # not the save in flight at 240
+    assert saved_steps(tmp_path / "missing") == [] and newest_step(tmp_path / "missing") is None
 
 
 def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
@@ -71,11 +67,15 @@ def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
     rng = random.Random(0)
     kills, latest = 0, None
     while kills < KILLS:
-        previous = latest_step(run_dir) or 0
+        previous = newest_step(run_dir / "checkpoints") or 0
         process = launch(run_dir, total)
         deadline = time.time() + 240
         # until this process has trained and saved once (past imports and compiles) ...
-        while (latest_step(run_dir) or 0) <= previous and process.poll() is None and time.time() < deadline:
+        while (
+            (newest_step(run_dir / "checkpoints") or 0) <= previous
+            and process.poll() is None
+            and time.time() < deadline
+        ):
             time.sleep(0.05)
         time.sleep(rng.uniform(0.0, 1.0))  # ... then at a random moment: in a chunk, an eval or a save
         if process.poll() is not None:
@@ -83,7 +83,7 @@ def test_sigkill_at_random_moments_never_loses_a_complete_checkpoint(tmp_path):
         process.send_signal(signal.SIGKILL)
         process.wait()
         kills += 1
-        now = latest_step(run_dir)
+        now = newest_step(run_dir / "checkpoints")
         assert now is not None or latest is None
         assert latest is None or now >= latest  # checkpoints never go backwards
         latest = now
@@ -119,7 +119,7 @@ def test_ctrl_c_saves_a_checkpoint_and_exits_0(tmp_path):
     assert process.returncode == 0, err[-2000:]
     assert time.time() - start < 30  # bounded: after the running chunk
     summary = json.loads(out.strip().splitlines()[-1])
-    assert summary["stopped"] and latest_step(run_dir) == summary["env_steps"]
+    assert summary["stopped"] and newest_step(run_dir / "checkpoints") == summary["env_steps"]
 
 
 def corrupt(step_dir: pathlib.Path) -> None:
@@ -211,7 +211,7 @@ def test_non_finite_updates_are_skipped_and_counted():
 def test_diverged_training_stops_and_keeps_the_last_good_checkpoint(tmp_path):
     config = tiny_config(tmp_path / "run", 8 * CHUNK)  # an episode ends at chunk 5: updates from then
     train_lib.train(config, make_env=reach_envs)
-    good = latest_step(tmp_path / "run")
+    good = newest_step(tmp_path / "run" / "checkpoints")
     # An infinite learning rate makes every update non-finite: each is skipped, and the
     # first chunk with updates (once an episode has ended) stops the run.
     exploding = dataclasses.replace(
@@ -219,7 +219,7 @@ def test_diverged_training_stops_and_keeps_the_last_good_checkpoint(tmp_path):
     )
     with pytest.raises(train_lib.TrainingDiverged, match="all 1 updates of the chunk") as error:
         train_lib.train(exploding, make_env=reach_envs)
-    last = latest_step(tmp_path / "run")
+    last = newest_step(tmp_path / "run" / "checkpoints")
     assert last == good + 4 * CHUNK  # the four chunks before any update were saved; the bad one not
     assert f"last good checkpoint is step {last}" in str(error.value)
     checkpointer = Checkpointer(tmp_path / "run" / "checkpoints")
