@@ -43,6 +43,13 @@ class StartConfig:
     pregrasp_start_prob: float = 0.0
     """Share of training episodes that start instead with the open fingers around an
     active cube on the table, the grip site at its centre: one close away from held."""
+    pregrasp_start_spread: bool = False
+    """Pre-grasp starts put the open hand anywhere on the way from that pose to the free
+    start, uniformly over its length: straight up from the cube to the free start's
+    height, then across to the free start, where the pads hang clear of every cube. The
+    hand must then come over the cube and down around it before it closes: the approach
+    that free starts with a goal in the air never make (experiments/results/LOG.md,
+    thirty-sixth session)."""
     placed_start_prob: float = 0.0
     """Share of training episodes in which every active cube but the one with the highest
     goal starts already at its goal (a tower then stands but for its top cube): one
@@ -70,6 +77,8 @@ class StartConfig:
             raise ValueError(f"grasp_start_height must be in [0, {AIR_HEIGHT:g}]; got {height!r}")
         if height > 0 and prob == 0:
             raise ValueError("grasp_start_height lifts the held starts: set --grasp-start-prob above 0 too")
+        if self.pregrasp_start_spread and pregrasp_prob == 0:
+            raise ValueError("pregrasp_start_spread moves the pre-grasp starts: set --pregrasp-start-prob above 0 too")
 
 
 @dataclasses.dataclass(frozen=True)

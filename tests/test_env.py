@@ -335,6 +335,36 @@ def test_pregrasp_start_opens_the_fingers_around_a_cube_that_closing_then_lifts(
     assert (np.asarray(state.obs.block_pos)[..., 2] < scene.BLOCK_HALF + 0.005).all()
 
 
+def test_spread_pregrasp_starts_lie_on_the_way_to_the_free_start_and_touch_no_cube(step_for):
+    keys = jax.random.split(jax.random.key(14), 256)
+    config = EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(pregrasp_start_prob=1.0))
+    spread = dataclasses.replace(config, starts=StartConfig(pregrasp_start_prob=1.0, pregrasp_start_spread=True))
+    at_cube, start = reset_all(config, keys), reset_all(spread, keys)
+    np.testing.assert_array_equal(start.obs.block_pos, at_cube.obs.block_pos)  # the same cubes and goals
+    np.testing.assert_array_equal(start.obs.goal, at_cube.obs.goal)
+    np.testing.assert_allclose(start.data.qpos[:, 3:5], PhysicsConfig().finger_open)  # fingers open
+    cube, hand, free = np.asarray(at_cube.obs.gripper_pos), np.asarray(start.obs.gripper_pos), scene.GRIPPER_START
+    # Straight up from the cube's centre to the free start's height, or across at that height.
+    over = np.isclose(hand[:, :2], cube[:, :2], atol=1e-6).all(-1) & (hand[:, 2] >= cube[:, 2] - 1e-6)
+    over &= hand[:, 2] <= free[2] + 1e-6
+    way = np.asarray(free[:2]) - cube[:, :2]  # [E, 2]
+    share = np.sum((hand[:, :2] - cube[:, :2]) * way, -1) / np.sum(way**2, -1)  # how far across
+    on_line = np.isclose(hand[:, :2], cube[:, :2] + share[:, None] * way, atol=1e-5).all(-1)
+    across = np.isclose(hand[:, 2], free[2], atol=1e-6) & on_line & (share >= -1e-6) & (share <= 1 + 1e-6)
+    assert (over | across).all()
+    assert 0.2 < (over & ~across).mean() < 0.8 and hand[:, 2].std() > 0.02, ((over & ~across).mean(), hand[:, 2])
+    # Holding still with the fingers open for 10 steps (0.4 s), no cube moves.
+    state = jax.tree.map(lambda x: x[:STEPPED], start)
+    for _ in range(10):
+        state = step_for(spread)(state, jnp.tile(jnp.array([0.0, 0.0, 0.0, 1.0]), (STEPPED, 1)))
+    moved = np.linalg.norm(np.asarray(state.obs.block_pos) - np.asarray(start.obs.block_pos)[:STEPPED], axis=-1)
+    assert moved.max() < 0.002, moved.max()
+    with pytest.raises(
+        ValueError, match=r"^pregrasp_start_spread moves the pre-grasp starts: set --pregrasp-start-prob"
+    ):
+        StartConfig(pregrasp_start_spread=True)
+
+
 def test_held_and_pregrasp_starts_take_their_shares_and_pregrasp_leaves_the_held_ones_alone():
     keys = jax.random.split(jax.random.key(12), 512)
     reset = lambda **kw: reset_all(EnvConfig(task="pick_and_place", num_blocks=2, starts=StartConfig(**kw)), keys)

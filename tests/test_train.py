@@ -421,8 +421,8 @@ def test_help_documents_every_flag(capsys, monkeypatch):
     for flag in ["--curriculum", "--arch", "--mp-rounds", "--num-envs", "--batch-size", "--updates-per-step",
                  "--total-steps", "--seed", "--run-dir", "--resume", "--eval-every", "--eval-episodes",
                  "--advance-threshold", "--preset", "--max-minutes", "--devices", "--grasp-start-prob",
-                 "--grasp-start-height", "--pregrasp-start-prob", "--placed-start-prob", "--pad-friction",
-                 "--finger-kp"]:  # fmt: skip
+                 "--grasp-start-height", "--pregrasp-start-prob", "--pregrasp-start-spread", "--placed-start-prob",
+                 "--pad-friction", "--finger-kp"]:  # fmt: skip
         assert flag in text, flag
     assert "Parallel environments" in text  # field docstrings are the help
     # A docstring's indented continuation lines join into one paragraph (stackjax.cli).

@@ -145,9 +145,11 @@ class StackEnv:
         `config.rehearsal_task`'s), cubes on the table; with
         probability `config.starts.grasp_start_prob`, one active cube starts in the closed
         fingers, lifted by U(0, `grasp_start_height`); with `pregrasp_start_prob`, between
-        the open fingers on the table; with `placed_start_prob`, all active cubes but the
-        one with the highest goal at their goals (that one is then the held or pre-grasp
-        cube), or with `placed_start_partial` those with the 1..active-1 lowest goals."""
+        the open fingers on the table (with `pregrasp_start_spread`, the open hand anywhere
+        on the way from there to the free start); with `placed_start_prob`, all active
+        cubes but the one with the highest goal at their goals (that one is then the held
+        or pre-grasp cube), or with `placed_start_partial` those with the 1..active-1
+        lowest goals."""
         key, key_count, key_goal, key_blocks = jax.random.split(key, 4)
         num_active = self._sample_num_active(key_count)
         n, k = self.num_blocks, self.num_slots
@@ -192,8 +194,18 @@ class StackEnv:
                 lift = jax.random.uniform(key_lift, (), maxval=starts.grasp_start_height)
                 block_pos = block_pos.at[which, 2].add(jnp.where(held, lift, 0.0))
             # Grip site at the cube's centre; held: pads touching its faces, servos squeezing
-            # shut; pre-grasp: fingers open around it.
-            gripper = jnp.where(held | pregrasp, block_pos[which], gripper)
+            # shut; pre-grasp: fingers open around it, or with pregrasp_start_spread on the
+            # way from there to the free start (straight up, then across: clear of the cube).
+            open_hand = block_pos[which]  # [3]
+            if starts.pregrasp_start_spread:  # static, as above
+                key, key_way = jax.random.split(key)
+                up = gripper[2] - open_hand[2]  # m, the way's first leg
+                across = jnp.linalg.norm(gripper[:2] - open_hand[:2])  # m, its second
+                along = jax.random.uniform(key_way) * (up + across)
+                share_across = jnp.clip((along - up) / jnp.maximum(across, 1e-6), 0.0, 1.0)
+                xy = open_hand[:2] + share_across * (gripper[:2] - open_hand[:2])
+                open_hand = jnp.concatenate([xy, open_hand[2:] + jnp.minimum(along, up)])
+            gripper = jnp.where(held, block_pos[which], jnp.where(pregrasp, open_hand, gripper))
             fingers = jnp.where(held, scene.BLOCK_HALF, fingers)
             finger_targets = jnp.where(held, 0.0, finger_targets)
         quat = jnp.broadcast_to(jnp.asarray(IDENTITY_QUAT), (n, 4))

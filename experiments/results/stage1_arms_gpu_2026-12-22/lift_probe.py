@@ -3,7 +3,9 @@
 free starts at the original's air heights (success by the goal's lift; below 5 cm a
 pushed cube counts), the share whose cube ever rises 5 cm; held starts on the table with
 a goal 5 cm+ up (cube up at steps 5 and 20); held starts lifted by U(0, 0.45) m (cube
-still 5 cm+ up at step 20, and success). Run on a CPU as:
+still 5 cm+ up at step 20, and success); pre-grasp starts, the open fingers around the
+cube, with a goal 5 cm+ up (cube up at step 10 and ever, and success; added in the
+thirty-sixth session). Run on a CPU as:
 
   JAX_PLATFORMS=cpu python experiments/results/stage1_arms_gpu_2026-12-22/lift_probe.py RUN_DIR...
 
@@ -26,7 +28,8 @@ from stackjax.evaluate import load_policy, make_evaluator, trained_physics
 E = 256  # episodes per probe
 BUCKETS = ((0.0, 0.05), (0.05, 0.15), (0.15, 0.45))  # goal lift above the table (m)
 STARTS = {"free": StartConfig(), "held": StartConfig(grasp_start_prob=1.0),
-          "held_up": StartConfig(grasp_start_prob=1.0, grasp_start_height=0.45)}  # fmt: skip
+          "held_up": StartConfig(grasp_start_prob=1.0, grasp_start_height=0.45),
+          "pregrasp": StartConfig(pregrasp_start_prob=1.0)}  # fmt: skip
 
 for run in sys.argv[1:]:
     sac, agent, trained = load_policy(run, 1)
@@ -49,6 +52,10 @@ for run in sys.argv[1:]:
         elif name == "held":
             line.append(f"held on the table, goal 5 cm+ up: cube up at step 5 {up[5, air].mean():.0%}, "
                         f"step 20 {up[20, air].mean():.0%}")  # fmt: skip
+        elif name == "pregrasp":
+            line.append(f"pre-grasp (open fingers around the cube), goal 5 cm+ up: cube up at step 10 "
+                        f"{up[10, air].mean():.0%}, ever {up[:, air].any(0).mean():.0%}, "
+                        f"success {success[air].mean():.0%}")  # fmt: skip
         else:
             start_up = up[0]
             line.append(f"held lifted 5 cm+ ({start_up.mean():.0%} of starts): still up at step 20 "
