@@ -19,10 +19,8 @@ import sys
 import jax
 import numpy as np
 
-from stackjax.config import EnvConfig
 from stackjax.env.scene import BLOCK_HALF
-from stackjax.env.stack import StackEnv
-from stackjax.evaluate import load_policy, make_evaluator, trained_physics
+from stackjax.evaluate import load_policy, make_evaluator, policy_env
 
 E = 256  # episodes; about half have a goal 5 cm+ up
 NEAR = 0.015  # m: grip site to cube centre, in the plane and in height
@@ -30,12 +28,13 @@ OPEN = BLOCK_HALF + 0.0025  # m: a finger's qpos past the cube's face
 
 for run in sys.argv[1:]:
     sac, agent, trained = load_policy(run, 1)
-    env = StackEnv(EnvConfig("pick_and_place", 1, sac.num_slots, physics=trained_physics(trained)), num_worlds=E)
+    env = policy_env(sac, trained, "pick_and_place", 1, E)
     result = jax.device_get(jax.jit(make_evaluator(env, sac, E, True, True))(agent, jax.random.key(21)))
     air = result["goals"][:, 0, 2] - BLOCK_HALF >= 0.05  # [E]
     robot, cube = result["obs"].robot[:, air], result["obs"].blocks[:, air, 0, :3]  # [T, A, 10], [T, A, 3]
     grip, fingers = robot[..., :3], robot[..., 3:5]  # [T, A, 3], [T, A, 2]
-    over = np.linalg.norm(grip[..., :2] - cube[..., :2], axis=-1) < NEAR  # [T, A]
+    apart = np.linalg.norm(grip[..., :2] - cube[..., :2], axis=-1)  # [T, A]: in the plane
+    over = apart < NEAR
     around = over & (np.abs(grip[..., 2] - cube[..., 2]) < NEAR)  # [T, A]
     opened = (fingers > OPEN).all(-1)  # [T, A]
     closed = (fingers <= OPEN).all(-1)  # [T, A]
@@ -47,8 +46,9 @@ for run in sys.argv[1:]:
     rise = result["block_pos"][:, air, 0, 2] - BLOCK_HALF  # [T, A]
     goal = result["goals"][air, 0]  # [A, 3]
     lines = [f"{run}: {air.sum()} free starts with the goal 5 cm+ up"]
-    closest = np.linalg.norm(grip[..., :2] - cube[..., :2], axis=-1).min(0)  # [A]
-    lines.append(f"gripper over the cube: {over.any(0).mean():.0%}; closest, median {np.median(closest) * 100:.1f} cm")
+    lines.append(
+        f"gripper over the cube: {over.any(0).mean():.0%}; closest, median {np.median(apart.min(0)) * 100:.1f} cm"
+    )
     lines.append(f"down around it, fingers open: {down_open.any(0).mean():.0%}")
     lines.append(f"then closed on it: {closes.mean():.0%}")
     lines.append(f"cube raised 2 cm: {(rise > 0.02).any(0).mean():.0%}, 5 cm: {(rise > 0.05).any(0).mean():.0%}")
@@ -60,7 +60,7 @@ for run in sys.argv[1:]:
         f"grip site height {grip[-1, :, 2].mean() - BLOCK_HALF:+.3f} m over a cube's centre on the table, "
         f"goal {goal[:, 2].mean() - BLOCK_HALF:+.3f} m"
     )
-    low, high = np.asarray(env._ctrl_low[:3]), np.asarray(env._ctrl_high[:3])
+    low, high = env.mj_model.actuator_ctrlrange[:3].T  # [3] each: the gripper servos' reach
     at_bound = ((grip[-1] - low < 0.01) | (high - grip[-1] < 0.01)).any(-1)  # [A]
     lines.append(f"gripper at a bound of its reach at the last step: {at_bound.mean():.0%}")
     print("\n  ".join(lines), flush=True)
