@@ -28,20 +28,23 @@ for arm in "$@"; do
   OUT=$out/$name SEGMENT_ROOT=/tmp/arms/$name CARRIED=gpu_carry/$name/run.tgz \
     bash experiments/gpu_train_segment.sh "$start" "${flags[@]}" >"/tmp/arms/$name.log" 2>&1 &
 done
-status=0
-for job in $(jobs -p); do wait "$job" || status=1; done
+codes=()
+for job in $(jobs -p); do wait "$job"; codes+=($?); done
 for arm in "$@"; do
   name=${arm%%:*}
   mv "$out/$name/card.txt" "$out/card.txt"
   tail -3 "/tmp/arms/$name.log"
-  python3 - "$name" "/tmp/arms/$name/run" <<'PY'
-import statistics, sys
-from stackjax.logger import read_metrics
-records = read_metrics(sys.argv[2])
-start = max(i for i, r in enumerate(records) if r["kind"] == "stage")  # this segment's resume
-evals = [f"{r['eval/success_rate']:.1%}" for r in records[start:] if r["kind"] == "eval"]
-speed = statistics.median(r["env_steps_per_s"] for r in records[start:] if r["kind"] == "train")
-print(f"{sys.argv[1]}: to {records[-1]['env_steps']:,} env steps, median {speed:,.0f} env-steps/s; evaluations {evals}")
-PY
 done
-exit $status
+# One table of the arms, as experiments/sweep.py prints: only this segment's evaluations.
+python3 - "${codes[*]}" "$@" <<'PY'
+import pathlib, sys
+sys.path.insert(0, "experiments")
+from sweep import markdown, parse_run, summarise
+rows = []
+for code, arm in zip(sys.argv[1].split(), sys.argv[2:], strict=True):
+    name, flags = parse_run(arm)
+    segment = pathlib.Path("/tmp/arms") / name
+    rows.append(summarise(name, flags, segment / "run", int(code), int((segment / "resumed_at").read_text())))
+print(markdown(rows), end="")
+PY
+for code in "${codes[@]}"; do [ "$code" = 0 ] || exit 1; done

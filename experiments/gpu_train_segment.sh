@@ -15,7 +15,8 @@
 # run.tgz here with `tar -xzf run.tgz` (it holds run/); copy it to gpu_carry/run.tgz
 # before the next call if the machine may have gone cold. WHEELS=none skips the install;
 # SEGMENT_ROOT (default /tmp/segment) and CARRIED (default gpu_carry/run.tgz) let several
-# runs share one call, each with its own OUT.
+# runs share one call, each with its own OUT; SEGMENT_ROOT/resumed_at holds the env step the
+# segment started from.
 set -uo pipefail
 [ $# -ge 1 ] || { echo "usage: MINUTES=8.4 bash experiments/gpu_train_segment.sh START_RUN_DIR [flags...]" >&2; exit 2; }
 start=$1
@@ -37,6 +38,9 @@ elif [ "$start" = scratch ]; then
 else
   mkdir -p "$seg" && cp -r "$start" "$run" && echo "run from $start"
 fi
+# Where this segment starts (0 for a new run), for gpu_train_arms.sh's table.
+python3 -c "import sys; from stackjax.checkpoint import newest_step; print(newest_step(sys.argv[1]) or 0)" \
+  "$run/checkpoints" >"$seg/resumed_at"
 python3 -m stackjax.train $resume --run-dir "$run" --no-progress --max-minutes "${MINUTES:-8.4}" "$@" 2>&1 \
   | grep -v "Waiting for previous save" | tee -a "$run/train.log" | tail -30
 # The newest checkpoint and the stage ends; the older ones stay behind.

@@ -27,6 +27,7 @@ import os
 import pathlib
 import shlex
 import shutil
+import statistics
 import subprocess
 import sys
 
@@ -84,17 +85,20 @@ def launch(name: str, flags: list[str], args: Args, count: int) -> subprocess.Po
 
 
 def summarise(name: str, flags: list[str], run_dir: pathlib.Path, returncode: int, after: int = 0) -> dict:
-    """One table row; only evaluations after env step `after` (where a resume began) count."""
+    """One table row; only evaluations and speeds after env step `after` (where a resume
+    began) count."""
     records = read_metrics(run_dir) if (run_dir / "metrics.jsonl").exists() else []
     evals = [r for r in records if r["kind"] == "eval" and r["env_steps"] > after]
     best = max(evals, key=lambda r: r["eval/success_rate"], default=None)
     trains = [r for r in records if r["kind"] == "train"]
+    speeds = [r["env_steps_per_s"] for r in trains if r["env_steps"] > after]
     return {
         "name": name,
         "flags": " ".join(flags),
         "returncode": returncode,
         "env_steps": trains[-1]["env_steps"] if trains else 0,
         "stage": trains[-1]["stage_name"] if trains else None,
+        "median_env_steps_per_s": round(statistics.median(speeds)) if speeds else None,
         "best_success": best["eval/success_rate"] if best else None,
         "best_at_env_steps": best["env_steps"] if best else None,
         "best_at_minutes": round(best["wall_s"] / 60, 2) if best else None,
@@ -104,15 +108,18 @@ def summarise(name: str, flags: list[str], run_dir: pathlib.Path, returncode: in
 
 def markdown(rows: list[dict]) -> str:
     lines = [
-        "| run | flags | env steps | best success (env steps, min) | last success | exit |",
-        "|---|---|---|---|---|---|",
+        "| run | flags | env steps | env-steps/s (median) | best success (env steps, min) | last success | exit |",
+        "|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         best = "—" if r["best_success"] is None else (
             f"{r['best_success']:.0%} ({r['best_at_env_steps'] / 1e6:.1f}M, {r['best_at_minutes']:.1f})"
         )  # fmt: skip
         last = "—" if r["last_success"] is None else f"{r['last_success']:.0%}"
-        lines.append(f"| {r['name']} | `{r['flags']}` | {r['env_steps']:,} | {best} | {last} | {r['returncode']} |")
+        speed = "—" if r["median_env_steps_per_s"] is None else f"{r['median_env_steps_per_s']:,}"
+        lines.append(
+            f"| {r['name']} | `{r['flags']}` | {r['env_steps']:,} | {speed} | {best} | {last} | {r['returncode']} |"
+        )
     return "\n".join(lines) + "\n"
 
 

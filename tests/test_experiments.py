@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import json
 import pathlib
+import statistics
 import sys
 
 import jax.numpy as jnp
@@ -15,6 +16,7 @@ import pytest
 from stackjax import train as train_lib
 from stackjax.env.stack import Observation
 from stackjax.failures import MODES
+from stackjax.logger import read_metrics
 from tests.helpers.reach_train import CHUNK_STEPS, NUM_ENVS, reach_envs, tiny_config
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -199,6 +201,7 @@ def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path, monkeypat
     assert [r["name"] for r in record["runs"]] == ["a", "b"]
     for row in record["runs"]:
         assert row["returncode"] == 0 and row["env_steps"] == 80 and 0.0 <= row["last_success"] <= 1.0
+        assert row["median_env_steps_per_s"] > 0
     assert [json.loads((out / n / "config.json").read_text())["seed"] for n in "ab"] == [0, 1]  # each its own flags
     assert "| b | `--seed 1` | 80 |" in (out / "sweep.md").read_text()
     assert (out / "curves.png").is_file() and (out / "curves.csv").is_file()
@@ -210,6 +213,10 @@ def test_sweep_runs_settings_side_by_side_and_tabulates_them(tmp_path, monkeypat
     (row,) = record["runs"]
     assert record["resumed_at_env_steps"] == 80 and row["returncode"] == 0 and row["env_steps"] == 160
     assert row["best_at_env_steps"] in (None, 160)  # run a's evaluations before the resume do not count
+    resumed_speeds = [
+        r["env_steps_per_s"] for r in read_metrics(more / "c") if r["kind"] == "train" and r["env_steps"] > 80
+    ]
+    assert row["median_env_steps_per_s"] == round(statistics.median(resumed_speeds))  # nor its speeds
     assert "resumed from step 80" in (more / "c" / "train.log").read_text()
     assert sorted(int(p.name) for p in (out / "a" / "checkpoints").iterdir()) == [80]  # the source is untouched
 
