@@ -44,7 +44,8 @@ rows = []
 for code, arm in zip(sys.argv[1].split(), sys.argv[2:], strict=True):
     name, flags = parse_run(arm)
     segment = pathlib.Path("/tmp/arms") / name
-    rows.append(summarise(name, flags, segment / "run", int(code), int((segment / "resumed_at").read_text())))
+    start = segment / "resumed_at"  # absent if the segment failed before training
+    rows.append(summarise(name, flags, segment / "run", int(code), int(start.read_text()) if start.exists() else 0))
 print(markdown(rows), end="")
 PY
 for code in "${codes[@]}"; do [ "$code" = 0 ] || exit 1; done
