@@ -21,15 +21,18 @@ out=${OUT:?the device tool sets OUT}
 XLA_PYTHON_CLIENT_MEM_FRACTION=$(python3 -c "print(f'{0.9 / $#:.3f}')")
 export XLA_PYTHON_CLIENT_MEM_FRACTION
 mkdir -p /tmp/arms
+pids=()
 for arm in "$@"; do
   name=${arm%%:*}
   read -ra flags <<<"${arm#*:}"
   mkdir -p "$out/$name"
+  rm -f "/tmp/arms/$name/resumed_at"  # a warm machine's, from the call before
   OUT=$out/$name SEGMENT_ROOT=/tmp/arms/$name CARRIED=gpu_carry/$name/run.tgz \
     bash experiments/gpu_train_segment.sh "$start" "${flags[@]}" >"/tmp/arms/$name.log" 2>&1 &
+  pids+=($!)
 done
 codes=()
-for job in $(jobs -p); do wait "$job"; codes+=($?); done
+for pid in "${pids[@]}"; do wait "$pid"; codes+=($?); done  # in the arms' order
 for arm in "$@"; do
   name=${arm%%:*}
   mv "$out/$name/card.txt" "$out/card.txt"
