@@ -38,9 +38,8 @@ elif [ "$start" = scratch ]; then
 else
   mkdir -p "$seg" && cp -r "$start" "$run" && echo "run from $start"
 fi
-# Where this segment starts (0 for a new run), for gpu_train_arms.sh's table: the newest
-# checkpoint step (orbax names a step's folder by its number once the save is complete).
-newest=$(ls "$run/checkpoints" 2>/dev/null | grep -E '^[0-9]+$' | sort -n | tail -1)
+# Where this segment starts (0 for a new run), for gpu_train_arms.sh's table.
+newest=$(python3 -c "import sys; from stackjax.checkpoint import newest_step; print(newest_step(sys.argv[1]) or 0)" "$run/checkpoints")
 echo "${newest:-0}" >"$seg/resumed_at"
 python3 -m stackjax.train $resume --run-dir "$run" --no-progress --max-minutes "${MINUTES:-8.4}" "$@" 2>&1 \
   | grep -v "Waiting for previous save" | tee -a "$run/train.log" | tail -30

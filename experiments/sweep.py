@@ -116,7 +116,7 @@ def markdown(rows: list[dict]) -> str:
             f"{r['best_success']:.0%} ({r['best_at_env_steps'] / 1e6:.1f}M, {r['best_at_minutes']:.1f})"
         )  # fmt: skip
         last = "—" if r["last_success"] is None else f"{r['last_success']:.0%}"
-        speed = "—" if r.get("median_env_steps_per_s") is None else f"{r['median_env_steps_per_s']:,}"
+        speed = "—" if r["median_env_steps_per_s"] is None else f"{r['median_env_steps_per_s']:,}"
         lines.append(
             f"| {r['name']} | `{r['flags']}` | {r['env_steps']:,} | {speed} | {best} | {last} | {r['returncode']} |"
         )
