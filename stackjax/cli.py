@@ -71,15 +71,17 @@ def _tyro_message(text: str) -> str:
 
 
 def flag(field: str) -> str:
-    """The command-line flag of a config field: `num_envs` -> `--num-envs`."""
+    """The command-line flag of a config field: `num_envs` -> `--num-envs`, and of a
+    prefixed nested one: `opening.num_envs` -> `--opening.num-envs`."""
     return "--" + field.replace("_", "-")
 
 
 def exit_with_error(message: str, fields: set[str] = frozenset()) -> None:
     """Print `error: message` on one line and exit 2. A message that starts with a
-    config field's name (`num_envs must ...`) names its flag instead (`--num-envs`)."""
-    first = re.match(r"[a-z_]+", message)
-    if first and first.group(0) in fields:
+    config field's name (`num_envs must ...`, or `opening.num_envs` for a prefixed nested
+    one) names its flag instead (`--num-envs`, `--opening.num-envs`)."""
+    first = re.match(r"[a-z_]+(?:\.[a-z_]+)*", message)
+    if first and first.group(0).split(".")[0] in fields:
         message = flag(first.group(0)) + message[first.end() :]
     print(f"error: {' '.join(message.split())}", file=sys.stderr)
     raise SystemExit(2) from None

@@ -351,6 +351,33 @@ class BufferConfig:
             raise ValueError("distractor_air_prob: needs --distractor-prob above 0, which adds the distractors")
 
 
+@dataclasses.dataclass(frozen=True)
+class OpeningConfig:
+    """Other sizes for a run's first env steps, before it goes on at its own: many envs and
+    large batches while the policy learns the table goals and finds the cube. Every pass
+    of stage 1 so far came from a run at 1,024 envs x 16 updates of 4,096 that went on at
+    one update of 256 per 16 env steps; neither regime alone has passed it
+    (experiments/results/LOG.md, thirty-seventh to fortieth sessions)."""
+
+    steps: int = 0
+    """Env steps, counted over the whole run, trained at these sizes (0: no opening); the
+    run then goes on at --num-envs, --batch-size, --updates-per-step and --capacity, with
+    a new buffer."""
+    num_envs: int = 1024
+    """Parallel environments of the opening."""
+    batch_size: int = 4096
+    """SGD batch size of the opening."""
+    updates_per_step: int = 16
+    """SGD updates per vectorised env step of the opening."""
+    capacity: int = 2_000_000
+    """Transitions the opening's replay buffer holds."""
+
+    def __post_init__(self):
+        require_in_range("opening.steps", self.steps, 0, math.inf)
+        for name in ("num_envs", "batch_size", "updates_per_step", "capacity"):
+            require_in_range(f"opening.{name}", getattr(self, name), 1, math.inf)
+
+
 Curriculum = Literal["sequential", "uniform", "direct"]
 CURRICULA: tuple[str, ...] = ("sequential", "uniform", "direct")
 Preset = Literal["gpu", "cpu", "smoke"]
@@ -450,12 +477,29 @@ class TrainConfig:
         capacity=500_000, relabel_on_table_only=True, distractor_prob=0.5, distractor_air_prob=0.2
     )
     """The replay buffer."""
+    opening: OpeningConfig = OpeningConfig()
+    """The sizes of the run's first env steps (--opening.steps)."""
 
     @property
     def has_one_stage(self) -> bool:
         """Direct and uniform curricula, and the sequential one to 1 block without
         air_heights, train a single stage: nothing switches stages."""
         return self.curriculum != "sequential" or (self.blocks == 1 and not self.air_heights)
+
+    def regime_at(self, env_steps: int) -> TrainConfig:
+        """The config that trains at `env_steps` of the run: before --opening.steps, this
+        one at the opening's sizes (and without an opening); after, this one."""
+        opening = self.opening
+        if env_steps >= opening.steps:
+            return self
+        return dataclasses.replace(
+            self,
+            num_envs=opening.num_envs,
+            batch_size=opening.batch_size,
+            updates_per_step=opening.updates_per_step,
+            buffer=dataclasses.replace(self.buffer, capacity=opening.capacity),
+            opening=OpeningConfig(),
+        )
 
     def __post_init__(self):
         require_in_range("blocks", self.blocks, MIN_BLOCKS, MAX_BLOCKS)
@@ -488,8 +532,12 @@ class TrainConfig:
         require_probability("advance_threshold", self.advance_threshold)
         require_in_range("critic_warmup_steps", self.critic_warmup_steps, 0, math.inf)
         require_not_file("run_dir", self.run_dir)
-        longest = 2 * self.num_envs * STEPS_PER_BLOCK * self.blocks
-        if self.buffer.capacity < longest:
-            raise ValueError(
-                f"capacity must hold two {self.blocks}-block episodes per env: >= {longest}; got {self.buffer.capacity}"
-            )
+        sizes = [("capacity", self.num_envs, self.buffer.capacity)]
+        if self.opening.steps:
+            sizes.append(("opening.capacity", self.opening.num_envs, self.opening.capacity))
+        for name, num_envs, capacity in sizes:
+            longest = 2 * num_envs * STEPS_PER_BLOCK * self.blocks
+            if capacity < longest:
+                raise ValueError(
+                    f"{name} must hold two {self.blocks}-block episodes per env: >= {longest}; got {capacity}"
+                )

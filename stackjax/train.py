@@ -377,7 +377,9 @@ class _Run:
     def train_stage(self, stop: StopRequest) -> None:
         """Train the current stage until it advances, the budget ends or a stop is
         requested; the stage's agent carries on to the next."""
-        config, progress = self.config, self.progress
+        progress = self.progress
+        config = self.config.regime_at(progress.env_steps)  # the opening's sizes, until it ends
+        in_opening = config is not self.config
         stage = self.stages[progress.stage]
         env, eval_env = self.make_env(stage) if self.make_env else (None, None)
         trainer = make_train(config, stage, env, eval_env, self.mesh)
@@ -393,10 +395,14 @@ class _Run:
         chunk = jax.jit(trainer.train_chunk, donate_argnums=0).lower(state).compile()
         evaluate = jax.jit(trainer.evaluate)
         compile_s = time.perf_counter() - start
+        sizes = f"{config.num_envs} envs x {config.updates_per_step} updates of {config.batch_size}"
+        if in_opening:
+            sizes += f", the opening to {self.config.opening.steps:,} env steps"
         self.logger.message(
-            f"stage {progress.stage + 1}/{len(self.stages)} {stage.name}: compiled in {compile_s:.1f} s"
+            f"stage {progress.stage + 1}/{len(self.stages)} {stage.name} at {sizes}: compiled in {compile_s:.1f} s"
         )
-        self._log("stage", stage, compile_s=compile_s)
+        self._log("stage", stage, compile_s=compile_s, num_envs=config.num_envs, batch_size=config.batch_size,
+                  updates_per_step=config.updates_per_step)  # fmt: skip
         # Evaluations fall on whole chunks, every `period` env steps of the stage, so a
         # resumed stage keeps its uncut schedule.
         per_chunk = trainer.env_steps_per_chunk
@@ -417,6 +423,7 @@ class _Run:
             success = progress.last_success if progress.stage_evals else None
             self.logger.progress(progress.env_steps, stage.name, record["env_steps_per_s"], success)
             budget_spent = progress.env_steps >= config.total_steps
+            opening_over = in_opening and progress.env_steps >= self.config.opening.steps
             evaluated = advanced = False
             if since_eval >= period or budget_spent:  # before a stop, so that a segment's end loses no evaluation
                 since_eval, evaluated = 0, True
@@ -428,8 +435,10 @@ class _Run:
                     self.save()
                 self.logger.message(f"stopped: checkpoint at {progress.env_steps:,} env steps in {self.run_dir}")
                 return
-            if advanced or progress.done or budget_spent:
-                return
+            if opening_over:
+                self.logger.message(f"opening over at {progress.env_steps:,} env steps")
+            if advanced or progress.done or budget_spent or opening_over:
+                return  # the next stage, or the run's own sizes, compile anew
 
     def _check_health(self, metrics: dict) -> None:
         """Stop on non-finite parameters, or when every update of a chunk was skipped
@@ -569,6 +578,8 @@ def _check(config: TrainConfig) -> None:
     devices = parallel.make_mesh(config.devices).size
     for name in ("num_envs", "batch_size"):
         parallel.split_evenly(getattr(config, name), devices, name)
+        if config.opening.steps:
+            parallel.split_evenly(getattr(config.opening, name), devices, f"opening.{name}")
     if config.resume:
         directory = (config.run_dir or default_run_dir(config)) / "checkpoints"
         checkpointer = Checkpointer(directory) if directory.is_dir() else None

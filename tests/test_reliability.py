@@ -251,7 +251,7 @@ def mlp_checkpoint(tmp_path_factory):
     return tmp_path / "run"
 
 
-BAD_INPUT = [  # 39 cases over the four CLIs; the benchmarks' own are in test_benchmarks
+BAD_INPUT = [  # every CLI but the benchmarks, whose own are in test_benchmarks
     (train_lib, ["--blocks", "0"], "--blocks"),
     (train_lib, ["--blocks", "10"], "--blocks"),
     (train_lib, ["--num-envs", "0"], "--num-envs"),
@@ -266,6 +266,8 @@ BAD_INPUT = [  # 39 cases over the four CLIs; the benchmarks' own are in test_be
     (train_lib, ["--advance-threshold", "1.5"], "--advance-threshold"),
     (train_lib, ["--preset", "tpu"], "--preset"),
     (train_lib, ["--capacity", "100"], "--capacity"),
+    (train_lib, ["--opening.num-envs", "0"], "--opening.num-envs"),
+    (train_lib, ["--opening.steps", "1000", "--opening.capacity", "100"], "--opening.capacity"),
     (train_lib, ["--discount", "1.0"], "--discount"),
     (train_lib, ["--resume"], "--resume"),
     (train_lib, ["--devices", "0"], "--devices"),

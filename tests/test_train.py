@@ -22,7 +22,7 @@ import pytest
 from stackjax import train as train_lib
 from stackjax.checkpoint import Checkpointer, saved_steps
 from stackjax.cli import parse_or_exit
-from stackjax.config import AgentConfig, BufferConfig, PhysicsConfig, StartConfig, TrainConfig
+from stackjax.config import AgentConfig, BufferConfig, OpeningConfig, PhysicsConfig, StartConfig, TrainConfig
 from stackjax.curriculum import make_stages
 from stackjax.env.reach import PointReach
 from stackjax.logger import RunLogger, read_metrics
@@ -353,6 +353,33 @@ def test_resume_continues_from_the_checkpoint(tmp_path, capsys):
     assert json.loads((tmp_path / "run" / "config.json").read_text())["physics"]["finger_open"] == 0.035
 
 
+def test_an_opening_runs_at_its_sizes_to_its_env_steps_across_a_resume(tmp_path, capsys):
+    chunk = NUM_ENVS * CHUNK_STEPS
+    opening = OpeningConfig(steps=5 * chunk, num_envs=2 * NUM_ENVS, batch_size=64, updates_per_step=2, capacity=3200)
+    config = tiny_config(tmp_path / "run", 8 * chunk, opening=opening, max_minutes=1e-6)  # one chunk, then stop
+    assert train_lib.train(config, make_env=reach_envs)["env_steps"] == 2 * chunk
+    config = dataclasses.replace(config, resume=True, max_minutes=None)
+    assert train_lib.train(config, make_env=reach_envs)["env_steps"] == 8 * chunk
+    records = read_metrics(tmp_path / "run")
+    # The opening ends on the first of its chunks (of 2 x 80 env steps) to reach 400.
+    assert [r["env_steps"] for r in records if r["kind"] == "train"] == [160, 320, 480, 560, 640]
+    stages = [(r["env_steps"], r["num_envs"], r["batch_size"], r["updates_per_step"]) for r in records
+              if r["kind"] == "stage"]  # fmt: skip
+    assert stages == [(0, 16, 64, 2), (160, 16, 64, 2), (480, 8, 32, 1)]
+    assert "opening over at 480 env steps" in capsys.readouterr().err
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["opening"]["steps"] == 5 * chunk
+
+
+def test_an_openings_config_trains_at_its_sizes_until_its_env_steps():
+    opening = OpeningConfig(steps=1000, num_envs=1024, batch_size=4096, updates_per_step=8, capacity=2_000_000)
+    config = TrainConfig(opening=opening)
+    early = config.regime_at(999)
+    assert (early.num_envs, early.batch_size, early.updates_per_step) == (1024, 4096, 8)
+    assert early.buffer == dataclasses.replace(config.buffer, capacity=2_000_000) and early.opening.steps == 0
+    assert early.agent == config.agent and early.starts == config.starts and early.physics == config.physics
+    assert config.regime_at(1000) is config and TrainConfig().regime_at(0) == TrainConfig()
+
+
 def test_sigterm_saves_and_returns(tmp_path):
     config = tiny_config(tmp_path / "run", 10**7, eval_every=10**6)
     metrics = tmp_path / "run" / "metrics.jsonl"
@@ -413,7 +440,7 @@ def test_a_stop_after_an_evaluation_that_advances_waits_for_resume_in_the_next_s
 
 
 def test_help_documents_every_flag(capsys, monkeypatch):
-    monkeypatch.setenv("COLUMNS", "300")  # wide enough that rich wraps no help line
+    monkeypatch.setenv("COLUMNS", "1000")  # wide enough that rich wraps no help line
     with pytest.raises(SystemExit) as exit:
         train_lib.main(["--help"])
     assert exit.value.code == 0
@@ -422,7 +449,7 @@ def test_help_documents_every_flag(capsys, monkeypatch):
                  "--total-steps", "--seed", "--run-dir", "--resume", "--eval-every", "--eval-episodes",
                  "--advance-threshold", "--preset", "--max-minutes", "--devices", "--grasp-start-prob",
                  "--grasp-start-height", "--pregrasp-start-prob", "--pregrasp-start-spread", "--placed-start-prob",
-                 "--pad-friction", "--finger-kp"]:  # fmt: skip
+                 "--pad-friction", "--finger-kp", "--opening.steps", "--opening.num-envs"]:  # fmt: skip
         assert flag in text, flag
     assert "Parallel environments" in text  # field docstrings are the help
     # A docstring's indented continuation lines join into one paragraph (stackjax.cli).
