@@ -588,16 +588,20 @@ def _check(config: TrainConfig) -> None:
         check_resumable(config, checkpointer.newest_readable_meta()["config"])
 
 
+def describe(config: TrainConfig) -> str:
+    """The run in one line, for the head of its log: what it trains, at what sizes, where."""
+    envs = f"{config.num_envs} envs"
+    if config.opening.steps:
+        envs += f" ({config.opening.num_envs} in the opening to {config.opening.steps:,} env steps)"
+    where = f"{config.devices or jax.device_count()} x {device_name()} ({jax.default_backend()})"
+    return f"{config.curriculum} curriculum to {config.blocks} blocks, {config.agent.arch}, {envs} on {where}"
+
+
 def main(argv: list[str] | None = None, make_env: Callable[[Stage], tuple[Any, Any]] | None = None) -> None:
     """The command line; `make_env` as in `train` (tests train a toy env through it)."""
     parallel.initialize_distributed()  # multi-host runs only: JAX_COORDINATOR_ADDRESS
     config = parse_args(sys.argv[1:] if argv is None else argv)
-    print(
-        f"stackjax: {config.curriculum} curriculum to {config.blocks} blocks, {config.agent.arch}, "
-        f"{config.num_envs} envs on {config.devices or jax.device_count()} x {device_name()} "
-        f"({jax.default_backend()}); versions {versions()}",
-        file=sys.stderr,
-    )
+    print(f"stackjax: {describe(config)}; versions {versions()}", file=sys.stderr)
     try:
         summary = train(config, make_env)
     except TrainingDiverged as error:

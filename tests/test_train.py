@@ -380,6 +380,13 @@ def test_an_openings_config_trains_at_its_sizes_until_its_env_steps():
     assert config.regime_at(1000) is config and TrainConfig().regime_at(0) == TrainConfig()
 
 
+def test_the_logs_head_names_the_openings_envs_beside_the_runs():
+    opening = OpeningConfig(steps=5_000_000, num_envs=1024)
+    head = train_lib.describe(TrainConfig(blocks=6, num_envs=256, opening=opening))
+    assert "to 6 blocks" in head and "256 envs (1024 in the opening to 5,000,000 env steps) on " in head
+    assert "opening" not in train_lib.describe(TrainConfig(num_envs=256))
+
+
 def test_sigterm_saves_and_returns(tmp_path):
     config = tiny_config(tmp_path / "run", 10**7, eval_every=10**6)
     metrics = tmp_path / "run" / "metrics.jsonl"
