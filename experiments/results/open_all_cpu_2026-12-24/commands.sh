@@ -1,5 +1,5 @@
-# The forty-second session (2026-12-24), code of a1dacca; no device machine came (thirteen tries
-# from 02:50 to 04:16 UTC, none of either kind: 1,396 of the 1,800 device seconds spent on them).
+# The forty-second session (2026-12-24), code of a1dacca; no device machine came (fourteen tries
+# from 02:50 to 04:36 UTC, none of either kind: 1,486 of the 1,800 device seconds spent on them).
 # This 2-core CPU (x86-64, Python 3.11; jax 0.10.2, mujoco 4.0.1, mujoco-mjx 3.17.0, flax 0.12.8,
 # optax 0.2.9, the jax implementation), alone, from 02:56 UTC for 90 minutes: `open` from the
 # forty-first session (opening_arms_h200_2026-12-24/open, 4,761,600, S2 with tau 0.005 in its
