@@ -26,6 +26,7 @@ from typing import Literal
 import jax
 import numpy as np
 
+from stackjax import compile_cache
 from stackjax.agent.sac import SAC, SACState
 from stackjax.checkpoint import Checkpointer, saved_steps
 from stackjax.cli import exit_with_error, parse_or_exit, require_in_range, require_one_of, require_positive
@@ -296,6 +297,7 @@ def _check(args: EvalArgs) -> None:
 
 
 def main(argv: list[str] | None = None) -> None:
+    compile_cache.enable()
     args = parse_or_exit(EvalArgs, argv, check=_check)
     fields = {f.name for f in dataclasses.fields(EvalArgs)}
     try:

@@ -31,7 +31,7 @@ from flax import struct
 from jax.sharding import Mesh
 from jax.sharding import PartitionSpec as P
 
-from stackjax import parallel
+from stackjax import compile_cache, parallel
 from stackjax.agent.sac import SAC, SACState, params_finite
 from stackjax.checkpoint import Checkpointer
 from stackjax.cli import exit_with_error, parse_or_exit
@@ -600,8 +600,9 @@ def describe(config: TrainConfig) -> str:
 def main(argv: list[str] | None = None, make_env: Callable[[Stage], tuple[Any, Any]] | None = None) -> None:
     """The command line; `make_env` as in `train` (tests train a toy env through it)."""
     parallel.initialize_distributed()  # multi-host runs only: JAX_COORDINATOR_ADDRESS
+    cache = compile_cache.enable()
     config = parse_args(sys.argv[1:] if argv is None else argv)
-    print(f"stackjax: {describe(config)}; versions {versions()}", file=sys.stderr)
+    print(f"stackjax: {describe(config)}; versions {versions()}; compile cache {cache or 'off'}", file=sys.stderr)
     try:
         summary = train(config, make_env)
     except TrainingDiverged as error:

@@ -8,6 +8,7 @@ import sys
 import pytest
 
 from stackjax.config import TrainConfig
+from stackjax.train import describe
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
@@ -207,3 +208,44 @@ def test_resting_tower_refuses_bad_input(args, needle):
     done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 2 and needle in done.stderr and "Traceback" not in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_compile_cache_sets_cold_beside_warm(monkeypatch, tmp_path):
+    """Two fake training processes, each writing its run's stage records and the head of
+    its log as the trainer does; the second compiles in a quarter of the time."""
+    bench = load_script("compile_cache")
+    commands = []
+
+    def run(command, **kw):
+        commands.append((command, kw["env"]))
+        run_dir = pathlib.Path(command[command.index("--run-dir") + 1])
+        run_dir.mkdir()
+        cold = 40.0 if len(commands) == 1 else 10.0
+        stages = [("pick_and_place-1", cold), ("tower-2", cold / 2)]
+        records = [{"kind": "stage", "stage_name": name, "compile_s": s} for name, s in stages]
+        records.insert(1, {"kind": "train", "stage_name": "pick_and_place-1"})
+        (run_dir / "metrics.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+        head = f"stackjax: {describe(TrainConfig())}; versions {{}}; compile cache off\n"
+        return subprocess.CompletedProcess(command, 0, stdout="", stderr=head)
+
+    monkeypatch.setattr(bench.subprocess, "run", run)
+    out = tmp_path / "row.json"
+    bench.main(["--train-args=--preset smoke --blocks 2", "--out", str(out)])
+    (row,) = json.loads(out.read_text())
+    assert row["device"] == describe(TrainConfig()).rsplit(" on ", 1)[1]  # e.g. 1 x cpu (cpu)
+    assert [(s["stage"], s["cold_compile_s"], s["warm_compile_s"], s["warm_over_cold"]) for s in row["stages"]] == [
+        ("pick_and_place-1", 40.0, 10.0, 0.25),
+        ("tower-2", 20.0, 5.0, 0.25),
+    ]
+    (cold, cold_env), (warm, warm_env) = commands
+    assert cold[3:7] == ["--preset", "smoke", "--blocks", "2"] and cold[-2] != warm[-2]  # fresh run dirs
+    assert cold_env["XDG_CACHE_HOME"] == warm_env["XDG_CACHE_HOME"] and "JAX_COMPILATION_CACHE_DIR" not in cold_env
+
+
+def test_compile_cache_refuses_a_run_dir_of_its_own():
+    script = ROOT / "benchmarks" / "compile_cache.py"
+    done = subprocess.run(
+        [sys.executable, str(script), "--train-args=--run-dir x"], capture_output=True, text=True, cwd=ROOT
+    )
+    assert done.returncode == 2
+    assert "--train-args must not set --run-dir" in done.stderr and "Traceback" not in done.stderr
