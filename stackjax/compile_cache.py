@@ -4,7 +4,7 @@ A training chunk takes 40-70 s to compile (a 2-core CPU; an H200 with warp, one 
 and every resumed segment, evaluation or rerun of the same config compiled it anew. With
 the cache, `python -m stackjax.train` and `python -m stackjax.evaluate` load the
 compiled programs of an earlier process from disk and compile only what changed: on the
-2-core CPU the smoke preset's three stages compile in 9-11 s instead of 43-52 s
+2-core CPU the smoke preset's three stages compile in 8-10 s instead of 37-46 s
 (`benchmarks/results/compile_cache_cpu_2026-12-24.md`). What is left is tracing and
 lowering, which the cache does not skip.
 
