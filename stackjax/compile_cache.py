@@ -5,7 +5,7 @@ and every resumed segment, evaluation or rerun of the same config compiled it an
 the cache, `python -m stackjax.train` and `python -m stackjax.evaluate` load the
 compiled programs of an earlier process from disk and compile only what changed: on the
 2-core CPU the smoke preset's three stages compile in 8-10 s instead of 37-46 s
-(`benchmarks/results/compile_cache_cpu_2026-12-24.md`). What is left is tracing and
+(`benchmarks/results/compile_cache_cpu_2026-12-24.json`, NOTES.md). What is left is tracing and
 lowering, which the cache does not skip.
 
 The directory is `$XDG_CACHE_HOME/stackjax/jax` (`~/.cache/stackjax/jax`). JAX's own
