@@ -50,21 +50,6 @@ def test_env_throughput_writes_mjx_and_c_mujoco_rows(tmp_path):
     assert "| mjx-jax |" in done.stdout  # the table
 
 
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [
-        (["--blocks", "0"], "--blocks"),
-        (["--num-envs", "0"], "--num-envs"),
-        (["--impls", "cuda"], "--impls"),
-        (["--warp-graph-modes", "fast"], "--warp-graph-modes"),
-    ],
-)
-def test_env_throughput_refuses_bad_input(args, needle):
-    done = run_benchmark(*args)
-    assert done.returncode == 2
-    assert needle in done.stderr and "Traceback" not in done.stderr
-
-
 def test_ci_runs_the_readme_test_command():
     ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
     assert ci in (ROOT / "README.md").read_text()
@@ -94,32 +79,6 @@ def test_update_throughput_writes_update_and_buffer_rows(tmp_path):
         assert list((profile / f"{arch}-8").rglob("*.xplane.pb")), arch
 
 
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [(["--blocks", "10"], "--blocks"), (["--batch-sizes", "0"], "--batch-sizes"), (["--archs", "cnn"], "--archs")],
-)
-def test_update_throughput_refuses_bad_input(args, needle):
-    script = ROOT / "benchmarks" / "update_throughput.py"
-    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 2
-    assert needle in done.stderr and "Traceback" not in done.stderr
-
-
-@pytest.mark.parametrize(
-    ("args", "needle"),
-    [
-        (["--devices", "0"], "--devices"),
-        (["--envs-per-device", "0"], "--envs-per-device"),
-        (["--arch", "cnn"], "--arch"),
-    ],
-)
-def test_scaling_refuses_bad_input(args, needle):
-    script = ROOT / "benchmarks" / "scaling.py"
-    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 2
-    assert needle in done.stderr and "Traceback" not in done.stderr
-
-
 def load_script(name):
     spec = importlib.util.spec_from_file_location(name, ROOT / "benchmarks" / f"{name}.py")
     module = importlib.util.module_from_spec(spec)
@@ -146,13 +105,6 @@ def test_train_throughput_measures_the_training_defaults_at_each_size(monkeypatc
         (defaults.updates_per_step,),
         defaults.buffer.capacity,
     )
-
-
-def test_train_throughput_refuses_bad_input():
-    script = ROOT / "benchmarks" / "train_throughput.py"
-    done = subprocess.run([sys.executable, str(script), "--batch-sizes", "0"], capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 2
-    assert "--batch-sizes must be positive" in done.stderr and "Traceback" not in done.stderr
 
 
 @pytest.mark.parametrize(
@@ -193,21 +145,38 @@ def test_resting_tower_reports_drift_and_sink_per_setting(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("args", "needle"),
+    ("script", "args", "needle"),
     [
-        (["--substeps", "0"], "--substeps"),
-        (["--blocks", "2", "--seconds", "10"], "--seconds"),
+        ("env_throughput", ["--blocks", "0"], "--blocks"),
+        ("env_throughput", ["--num-envs", "0"], "--num-envs"),
+        ("env_throughput", ["--impls", "cuda"], "--impls"),
+        ("env_throughput", ["--warp-graph-modes", "fast"], "--warp-graph-modes"),
+        ("update_throughput", ["--blocks", "10"], "--blocks"),
+        ("update_throughput", ["--batch-sizes", "0"], "--batch-sizes"),
+        ("update_throughput", ["--archs", "cnn"], "--archs"),
+        ("scaling", ["--devices", "0"], "--devices"),
+        ("scaling", ["--envs-per-device", "0"], "--envs-per-device"),
+        ("scaling", ["--arch", "cnn"], "--arch"),
+        ("train_throughput", ["--batch-sizes", "0"], "--batch-sizes must be positive"),
+        ("resting_tower", ["--substeps", "0"], "--substeps"),
+        ("resting_tower", ["--blocks", "2", "--seconds", "10"], "--seconds"),
         (
+            "resting_tower",
             ["--contact-timeconsts", "0.005"],
             "--contact-timeconsts: 0.005 s is under 2 timesteps (0.01 s) at --substeps 8",
         ),
     ],
 )
-def test_resting_tower_refuses_bad_input(args, needle):
-    script = ROOT / "benchmarks" / "resting_tower.py"
-    done = subprocess.run([sys.executable, str(script), *args], capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 2 and needle in done.stderr and "Traceback" not in done.stderr
-    assert len(done.stderr.strip().splitlines()) == 1
+def test_benchmarks_refuse_bad_input_with_one_line_and_exit_2(script, args, needle, monkeypatch, capsys):
+    """Each script's `main` as its command line calls it, in this process: a process per
+    case spent about 8 s importing JAX and MuJoCo (the compile-cache script's case below
+    runs as a process, through `__main__`)."""
+    monkeypatch.syspath_prepend(str(ROOT / "benchmarks"))  # scaling and train_throughput import their neighbours
+    with pytest.raises(SystemExit) as exit:
+        load_script(script).main(args)
+    err = capsys.readouterr().err.strip()
+    assert exit.value.code == 2
+    assert err.startswith("error:") and needle in err and len(err.splitlines()) == 1, err
 
 
 def test_compile_cache_sets_cold_beside_warm(monkeypatch, tmp_path):

@@ -54,14 +54,16 @@ def test_resting_six_tower_drifts_under_5mm_and_sinks_under_2mm_in_10s(env6):
     assert figures["passes"]
 
 
-# Warp's kernels run on a CPU several times slower than the jax implementation: 1000
-# steps took 245 s of the 2-core suite's 20 minutes (jax: 33 s).
-RANDOM_ACTION_STEPS = {"jax": 1000, "warp": 200}
+# Six-cube episodes are 300 steps, so 400 cross an auto-reset. Warp's kernels run on a
+# CPU several times slower than the jax implementation: 1000 steps took 245 s of the
+# 2-core suite (jax: 33 s, and about 50 s in 2026-12-25's suite).
+RANDOM_ACTION_STEPS = {"jax": 400, "warp": 200}
 
 
 def test_random_actions_at_six_blocks_stay_finite(impl, env6, env6_rollout):
     batch, steps = 2, RANDOM_ACTION_STEPS[impl]
-    state = jax.vmap(env6.reset)(jax.random.split(jax.random.key(1), batch))
+    # jitted: unjitted, the reset's ~170 ops compile one by one
+    state = jax.jit(jax.vmap(env6.reset))(jax.random.split(jax.random.key(1), batch))
     actions = jax.random.uniform(jax.random.key(2), (steps, batch, ACTION_SIZE), minval=-1, maxval=1)
     _, (block_pos, gripper_pos, finite) = env6_rollout(state, actions)
     assert bool(finite.all())

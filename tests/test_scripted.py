@@ -1,14 +1,14 @@
 """The scripted expert on the CPU at small episode counts (the GPU figures at 100+
 episodes are in benchmarks/results/scripted_*.json)."""
 
+import dataclasses
 import json
-import subprocess
-import sys
 
 import jax
 import pytest
 
-from stackjax.config import EnvConfig
+from stackjax import scripted
+from stackjax.config import EnvConfig, PhysicsConfig
 from stackjax.env.stack import StackEnv
 from stackjax.scripted import ScriptedArgs, run
 
@@ -22,6 +22,8 @@ def test_expert_success_on_cpu(task, blocks, episodes, threshold):
     assert result["episodes"] == episodes
     assert result["success_rate"] >= threshold, result
     assert result["mean_blocks_placed"] >= threshold * blocks
+    assert (result["task"], result["blocks"]) == (task, blocks)
+    assert result["physics"] == dataclasses.asdict(PhysicsConfig())  # the scene it ran in
 
 
 def test_random_policy_does_not_succeed_where_the_expert_does():
@@ -47,19 +49,19 @@ def test_random_policy_does_not_succeed_where_the_expert_does():
     assert float(random_rollout(jax.random.key(0)).mean()) <= 0.1
 
 
-def cli(*args):
-    return subprocess.run([sys.executable, "-m", "stackjax.scripted", *args], capture_output=True, text=True)
+def test_cli_prints_one_json_object(monkeypatch, capsys):
+    """The command line parses into `run`'s arguments, physics flags included, and prints
+    its result as one JSON line (`run` itself is the expert tests' above)."""
+    seen = []
 
+    def fake_run(args):
+        seen.append(args)
+        return {"task": args.task, "blocks": args.blocks, "episodes": args.episodes, "success_rate": 0.5}
 
-def test_cli_prints_one_json_object():
-    done = cli(
-        "--task", "pick_and_place", "--blocks", "1", "--episodes", "4", "--num-envs", "4", "--seed", "2", "--json",
-        "--finger-kp", "400",
-    )  # fmt: skip
-    assert done.returncode == 0, done.stderr
-    result = json.loads(done.stdout)
-    for key in ("task", "blocks", "episodes", "success_rate", "mean_blocks_placed"):
-        assert key in result
-    assert result["task"] == "pick_and_place" and result["blocks"] == 1 and result["episodes"] == 4
-    assert 0.0 <= result["success_rate"] <= 1.0
-    assert result["physics"]["finger_kp"] == 400.0 and result["physics"]["pad_friction"] == 1.0
+    monkeypatch.setattr(scripted, "run", fake_run)
+    argv = ["--task", "pick_and_place", "--blocks", "1", "--episodes", "4", "--num-envs", "4", "--seed", "2"]
+    scripted.main([*argv, "--json", "--finger-kp", "400"])
+    (args,) = seen
+    assert (args.num_envs, args.seed, args.physics.finger_kp, args.physics.pad_friction) == (4, 2, 400.0, 1.0)
+    (line,) = capsys.readouterr().out.strip().splitlines()
+    assert json.loads(line) == {"task": "pick_and_place", "blocks": 1, "episodes": 4, "success_rate": 0.5}
