@@ -354,10 +354,10 @@ class BufferConfig:
 @dataclasses.dataclass(frozen=True)
 class OpeningConfig:
     """Other sizes for a run's first env steps, before it goes on at its own: many envs and
-    large batches while the policy learns the table goals and finds the cube. Every pass
-    of stage 1 so far came from a run at 1,024 envs x 16 updates of 4,096 that went on at
-    one update of 256 per 16 env steps; neither regime alone has passed it
-    (experiments/results/LOG.md, thirty-seventh to fortieth sessions)."""
+    large batches while the policy learns the table goals and finds the cube. These sizes
+    have lifted the cube of stage 1 in one seed of four; the goals in the air of stage 2
+    came only once the run went on at 256 envs x 16 updates of 256
+    (experiments/results/LOG.md, forty-third and forty-fifth sessions)."""
 
     steps: int = 0
     """Env steps, counted over the whole run, trained at these sizes (0: no opening); the
