@@ -10,7 +10,7 @@
 # run comes back as $OUT/NAME/run.tgz (its train.log holds the segment's output), the
 # card as $OUT/card.txt: one file per arm, so that seven arms fit the device tool's eight
 # files. Copy run.tgz to gpu_carry/NAME/run.tgz for the next call. WHEELS=none skips the
-# install.
+# install; for --impl warp, copy the .wp parts to /tmp/wp/ first (gpu_wheels.sh).
 set -uo pipefail
 [ $# -ge 2 ] || { echo "usage: MINUTES=8 bash experiments/gpu_train_arms.sh START_RUN_DIR \"NAME: FLAGS\"..." >&2; exit 2; }
 start=$1
