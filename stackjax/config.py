@@ -471,6 +471,12 @@ class TrainConfig:
         grasp_start_prob=0.5, grasp_start_height=0.45, placed_start_prob=0.5
     )
     """Held, pre-grasp and placed starts of every stage's training episodes."""
+    pick_and_place_placed_start_prob: float = 1.0
+    """--placed-start-prob of the pick-and-place stages instead (the towers keep theirs):
+    pick-and-place 2 learnt at 1.0 where 0.5 did not, and tower 3 at 0.5 where 1.0, which
+    never starts an episode from the table, did not (experiments/results/LOG.md, the eighth
+    and forty-sixth sessions). One cube has nothing to place, so pick-and-place 1 is
+    the same at any value."""
     physics: Annotated[PhysicsConfig, tyro.conf.OmitArgPrefixes] = PhysicsConfig(finger_open=0.05)
     """The simulated scene of every stage (evaluation of the checkpoints uses it too)."""
     buffer: Annotated[BufferConfig, tyro.conf.OmitArgPrefixes] = BufferConfig(
@@ -530,6 +536,7 @@ class TrainConfig:
         if any(not 0.0 < h < AIR_HEIGHT for h in heights) or list(heights) != sorted(set(heights)):
             raise ValueError(f"air_heights must increase within (0, {AIR_HEIGHT:g}); got {' '.join(map(str, heights))}")
         require_probability("advance_threshold", self.advance_threshold)
+        require_probability("pick_and_place_placed_start_prob", self.pick_and_place_placed_start_prob)
         require_in_range("critic_warmup_steps", self.critic_warmup_steps, 0, math.inf)
         require_not_file("run_dir", self.run_dir)
         sizes = [("capacity", self.num_envs, self.buffer.capacity)]

@@ -34,8 +34,14 @@ def make_stages(config: TrainConfig) -> tuple[Stage, ...]:
     )
 
     def stage(name, base, **train_only):
-        """Evaluation in `base`; training in `base` with `train_only` and the held and pre-grasp starts."""
-        train_env = dataclasses.replace(base, starts=config.starts, **train_only)
+        """Evaluation in `base`; training in `base` with `train_only` and the held, pre-grasp
+        and placed starts (pick-and-place: at its own share of placed starts)."""
+        starts = config.starts
+        if base.task == "pick_and_place":
+            prob = config.pick_and_place_placed_start_prob
+            partial = starts.placed_start_partial and prob > 0
+            starts = dataclasses.replace(starts, placed_start_prob=prob, placed_start_partial=partial)
+        train_env = dataclasses.replace(base, starts=starts, **train_only)
         return Stage(name, train_env, base)
 
     if config.curriculum == "direct":

@@ -156,7 +156,9 @@ def test_sequential_stages_carry_the_agent(tmp_path, monkeypatch):
 @pytest.mark.parametrize("curriculum", ["sequential", "uniform", "direct"])
 def test_held_starts_are_for_training_only(curriculum):
     starts = StartConfig(grasp_start_prob=0.5, grasp_start_height=0.2, pregrasp_start_prob=0.25)
-    config = TrainConfig(blocks=3, curriculum=curriculum, starts=starts, rehearse_previous=False)
+    config = TrainConfig(
+        blocks=3, curriculum=curriculum, starts=starts, rehearse_previous=False, pick_and_place_placed_start_prob=0.0
+    )
     for stage in make_stages(config):
         assert stage.env.starts == starts and stage.eval_env.starts == StartConfig()
         assert dataclasses.replace(stage.env, starts=StartConfig(), min_active_blocks=None) == stage.eval_env
@@ -165,6 +167,25 @@ def test_held_starts_are_for_training_only(curriculum):
     assert all(s.env.starts == StartConfig() for s in plain)
     if curriculum != "uniform":  # without held starts one env trains and evaluates
         assert all(s.env == s.eval_env for s in plain)
+
+
+def test_pick_and_place_stages_train_at_their_own_share_of_placed_starts():
+    starts = StartConfig(placed_start_prob=0.5, placed_start_partial=True, grasp_start_prob=0.5)
+    stages = make_stages(TrainConfig(blocks=3, starts=starts))  # the default: all placed in pick-and-place
+    assert [(s.name, s.env.starts.placed_start_prob) for s in stages] == [
+        ("pick_and_place-1", 1.0), ("pick_and_place-2", 1.0), ("tower-2", 0.5), ("tower-3", 0.5),
+    ]  # fmt: skip
+    assert all(s.env.starts.placed_start_partial and s.env.starts.grasp_start_prob == 0.5 for s in stages)
+    assert all(s.eval_env.starts == StartConfig() for s in stages)  # evaluation starts free
+    # none in pick-and-place: partial placed starts go with them there, and stay in the towers
+    none = make_stages(TrainConfig(blocks=3, starts=starts, pick_and_place_placed_start_prob=0.0))
+    assert [(s.env.starts.placed_start_prob, s.env.starts.placed_start_partial) for s in none] == [
+        (0.0, False), (0.0, False), (0.5, True), (0.5, True),
+    ]  # fmt: skip
+    # the one-stage curricula are towers: they keep --placed-start-prob
+    for curriculum in ("direct", "uniform"):
+        (only,) = make_stages(TrainConfig(blocks=3, curriculum=curriculum, starts=starts))
+        assert only.env.starts == starts
 
 
 def test_physics_flags_reach_every_stage_and_its_evaluation():
@@ -254,7 +275,8 @@ def test_air_heights_add_lower_pick_and_place_stages_first():
 
 def test_rehearse_previous_trains_each_stage_beside_the_previous_one():
     free = StartConfig()  # free starts: a stage without rehearsal trains in its evaluation env
-    stages = make_stages(TrainConfig(blocks=4, air_heights=(0.1,), rehearse_previous=True, starts=free))
+    free_config = TrainConfig(blocks=4, air_heights=(0.1,), starts=free, pick_and_place_placed_start_prob=0.0)
+    stages = make_stages(dataclasses.replace(free_config, rehearse_previous=True))
     assert [s.name for s in stages] == [
         "pick_and_place-1-air0.1", "pick_and_place-1", "pick_and_place-2", "tower-2", "tower-3", "tower-4",
     ]  # fmt: skip
@@ -266,7 +288,7 @@ def test_rehearse_previous_trains_each_stage_beside_the_previous_one():
     assert all(s.eval_env.rehearsal_task is None for s in stages)
     single = [s for s in stages if s.env.fewest_active == s.env.num_blocks and s.env.rehearsal_task is None]
     assert all(s.env == s.eval_env for s in single)  # one compiled env
-    plain = make_stages(TrainConfig(blocks=4, air_heights=(0.1,), rehearse_previous=False, starts=free))
+    plain = make_stages(dataclasses.replace(free_config, rehearse_previous=False))
     assert all(s.env == s.eval_env for s in plain)
     # the one-stage curricula have nothing to rehearse
     for curriculum in ("direct", "uniform"):
@@ -286,6 +308,7 @@ def test_rehearse_previous_trains_each_stage_beside_the_previous_one():
         ({"critic_warmup_steps": 100, "curriculum": "direct"}, "critic_warmup_steps: only the sequential"),
         ({"critic_warmup_steps": 100, "blocks": 1}, "critic_warmup_steps: only the sequential"),
         ({"critic_warmup_steps": -1}, "critic_warmup_steps must be an integer >= 0"),
+        ({"pick_and_place_placed_start_prob": 1.5}, "pick_and_place_placed_start_prob must be"),
     ],
 )
 def test_invalid_curriculum_flags_are_refused(kwargs, message):
