@@ -1,0 +1,7 @@
+# 2026-12-25, forty-sixth session, this repository's 2-core CPU (Python 3.11, JAX 0.10.2 CPU), code of e0d344b
+# (the per-stage placed starts: towers 0.5, pick-and-place 1.0, by default). From b1024's pick-and-place 2 end
+# (experiments/results/curriculum_arms_h100_2026-12-25/b1024, 8,396,800), one update of 1,024 per 64 env steps:
+JAX_PLATFORMS=cpu python experiments/sweep.py --minutes 75 --out-dir /work/runs/b46 --resume-from experiments/results/curriculum_arms_h100_2026-12-25/b1024/run --common="--preset cpu --blocks 6 --eval-every 100000 --eval-episodes 64" --runs "b64: --finger-open 0.035 --tau 0.005 --num-envs 64 --batch-size 1024 --updates-per-step 1 --capacity 500000 --seed 2 --impl jax"
+# Kept here: sweep.md / sweep.json, curves (from the carried metrics' start), the run's config, train.log, the metrics
+# after 8,396,800 and its last checkpoint (9,272,000). Then (100 episodes, seed 1, the averaged actor):
+python -m stackjax.evaluate --checkpoint experiments/results/b64_cpu_2026-12-25/b64/run/checkpoints/9272000 --task tower --blocks 2 --episodes 100 --seed 1 --json > experiments/results/b64_cpu_2026-12-25/eval_b64_9272000_tower2.json
