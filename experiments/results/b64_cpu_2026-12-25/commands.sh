@@ -5,3 +5,7 @@ JAX_PLATFORMS=cpu python experiments/sweep.py --minutes 75 --out-dir /work/runs/
 # Kept here: sweep.md / sweep.json, curves (from the carried metrics' start), the run's config, train.log, the metrics
 # after 8,396,800 and its last checkpoint (9,272,000). Then (100 episodes, seed 1, the averaged actor):
 python -m stackjax.evaluate --checkpoint experiments/results/b64_cpu_2026-12-25/b64/run/checkpoints/9272000 --task tower --blocks 2 --episodes 100 --seed 1 --json > experiments/results/b64_cpu_2026-12-25/eval_b64_9272000_tower2.json
+# The second segment (segment2/: sweep table, config, log, metrics after 9,272,000, the tower-2 end 9,404,800
+# and the last checkpoint 9,606,400), code of the LOG commit before it:
+JAX_PLATFORMS=cpu python experiments/sweep.py --minutes 30 --out-dir /work/runs/b46b --resume-from /work/runs/b46/b64 --common="--preset cpu --blocks 6 --eval-every 100000 --eval-episodes 64" --runs "b64: --finger-open 0.035 --tau 0.005 --num-envs 64 --batch-size 1024 --updates-per-step 1 --capacity 500000 --seed 2 --impl jax"
+python -m stackjax.evaluate --checkpoint experiments/results/b64_cpu_2026-12-25/segment2/b64/run/checkpoints/9404800 --task tower --blocks 2 --episodes 100 --seed 1 --json > experiments/results/b64_cpu_2026-12-25/segment2/eval_b64_9404800_tower2.json
