@@ -9,3 +9,9 @@ python -m stackjax.evaluate --checkpoint experiments/results/b64_cpu_2026-12-25/
 # and the last checkpoint 9,606,400), code of the LOG commit before it:
 JAX_PLATFORMS=cpu python experiments/sweep.py --minutes 30 --out-dir /work/runs/b46b --resume-from /work/runs/b46/b64 --common="--preset cpu --blocks 6 --eval-every 100000 --eval-episodes 64" --runs "b64: --finger-open 0.035 --tau 0.005 --num-envs 64 --batch-size 1024 --updates-per-step 1 --capacity 500000 --seed 2 --impl jax"
 python -m stackjax.evaluate --checkpoint experiments/results/b64_cpu_2026-12-25/segment2/b64/run/checkpoints/9404800 --task tower --blocks 2 --episodes 100 --seed 1 --json > experiments/results/b64_cpu_2026-12-25/segment2/eval_b64_9404800_tower2.json
+# The third segment (segment3/: sweep table, curves from 9,272,000, config, log, metrics after 9,606,400
+# and the last checkpoint 10,396,800), code of 0e984a6, CI beside it for its first 25 minutes:
+JAX_PLATFORMS=cpu python experiments/sweep.py --minutes 125 --out-dir /work/runs/b47 --resume-from experiments/results/b64_cpu_2026-12-25/segment2/b64/run --common="--preset cpu --blocks 6 --eval-every 100000 --eval-episodes 64" --runs "b64: --finger-open 0.035 --tau 0.005 --num-envs 64 --batch-size 1024 --updates-per-step 1 --capacity 500000 --seed 2 --impl jax"
+JAX_PLATFORMS=cpu python -m stackjax.plot /work/runs/b47/b64 --out experiments/results/b64_cpu_2026-12-25/segment3/curves.png
+python experiments/failure_modes.py --checkpoint /work/runs/b47/b64/checkpoints/10396800 --cases tower:3 --episodes 100 --seed 1 --out-dir experiments/results/b64_cpu_2026-12-25/segment3/failure_modes_tower3_10396800
+python experiments/failure_modes.py --checkpoint experiments/results/b64_cpu_2026-12-25/segment2/b64/run/checkpoints/9606400 --cases tower:3 --episodes 100 --seed 1 --out-dir experiments/results/b64_cpu_2026-12-25/segment3/failure_modes_tower3_9606400
