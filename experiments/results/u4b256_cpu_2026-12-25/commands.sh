@@ -7,5 +7,5 @@ JAX_PLATFORMS=cpu python experiments/sweep.py --minutes 110 --out-dir /work/runs
 # (10,681,600). The two tower-3 runs side by side (b64: segment 3, one update of 1,024 per 64 env steps):
 mkdir /tmp/cmp && ln -s $PWD/experiments/results/b64_cpu_2026-12-25/segment3/b64/run /tmp/cmp/b64 && ln -s $PWD/experiments/results/u4b256_cpu_2026-12-25/u4b256/run /tmp/cmp/u4b256
 JAX_PLATFORMS=cpu python -m stackjax.plot /tmp/cmp/b64 /tmp/cmp/u4b256 --out experiments/results/u4b256_cpu_2026-12-25/curves_b64_vs_u4b256.png
-# 100 episodes, seed 1, the averaged actor:
-JAX_PLATFORMS=cpu python experiments/failure_modes.py --checkpoint /work/runs/b48/u4b256/checkpoints/10681600 --cases tower:3 --episodes 100 --seed 1 --out-dir experiments/results/u4b256_cpu_2026-12-25/failure_modes_tower3_10681600
+# 100 episodes, seed 1, the averaged actor (run from /work/runs/b48; the same checkpoint is kept here):
+JAX_PLATFORMS=cpu python experiments/failure_modes.py --checkpoint experiments/results/u4b256_cpu_2026-12-25/u4b256/run/checkpoints/10681600 --cases tower:3 --episodes 100 --seed 1 --out-dir experiments/results/u4b256_cpu_2026-12-25/failure_modes_tower3_10681600
