@@ -17,7 +17,7 @@ is unaffected. The flag is read when JAX compiles its first program, so it is se
 importing `stackjax` (after `import jax` is early enough); a user who sets it in
 XLA_FLAGS keeps their choice. jaxlib 0.10.2's flag list marks the flag deprecated, yet
 it still ends the hang there (LOG, 2026-12-25, forty-ninth session: 128 two-cube worlds
-finish in 46 s with it, hang past 240 s with it set true). Drop it once jaxlib runs
+finish in 46 s with `=false`, hang past 240 s with `=true`). Drop it once jaxlib runs
 batched LAPACK calls inline.
 """
 
